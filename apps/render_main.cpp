@@ -1,0 +1,219 @@
+// filiform-render: renders a scene file (or the built-in default scene) headless to PNG or EXR.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "io/image_io.h"
+#include "render/renderer.h"
+#include "scene/scene_geometry.h"
+#include "vk/context.h"
+
+using namespace ff;
+
+static const char* usage =
+    "usage: filiform-render [SCENE.json] [options]\n"
+    "  -o, --output FILE        output image, .png (8-bit sRGB, straight alpha) or .exr (float, premultiplied, Z)\n"
+    "                           (default: filiform.png)\n"
+    "  --width W --height H     override the scene camera's resolution\n"
+    "  --surfaces MODE          rayquery | bvh | auto (default auto: ray queries when the device has them)\n"
+    "  --shadow-res N           shadow-buffer resolution (default 2048)\n"
+    "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
+    "  --spp N                  surface samples per pixel per axis (default 1)\n"
+    "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 64, at most 256)\n"
+    "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
+    "  --hair-shadows on|off    hair in the composite shadow buffers (default on)\n"
+    "  --no-hair                render the hairless scene only\n"
+    "  --frames N               render N frames (timings are those of the last; for benchmarks)\n"
+    "  --stats FILE             write per-pass GPU milliseconds and counts as JSON\n"
+    "  --validation             enable the Khronos validation layer (also FF_VALIDATION=1)\n"
+    "  -q, --quiet              print errors only\n";
+
+static bool parse_uint(const char* s, uint32_t& out) {
+    if (!s || !*s) return false;
+    char* end = nullptr;
+    unsigned long v = std::strtoul(s, &end, 10);
+    if (*end || v > 0xffffffffu || s[0] == '-') return false;
+    out = uint32_t(v);
+    return true;
+}
+
+static std::string json_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\') o += '\\';
+        if (static_cast<unsigned char>(c) >= 0x20) o += c;
+    }
+    return o;
+}
+
+static Result<void> write_stats(const std::string& path, const FrameStats& s) {
+    std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp);
+        if (!f) return fail(path + ": cannot open for writing");
+        f << "{\n  \"device\": \"" << json_escape(s.device) << "\",\n  \"surface_path\": \"" << s.surface_path
+          << "\",\n  \"width\": " << s.width << ", \"height\": " << s.height << ",\n  \"passes_ms\": {";
+        for (size_t i = 0; i < s.passes.size(); ++i)
+            f << (i ? ", " : "") << "\"" << s.passes[i].first << "\": " << s.passes[i].second;
+        f << "},\n  \"gpu_ms\": " << s.gpu_ms << ", \"wall_ms\": " << s.wall_ms << ",\n  \"triangles\": " << s.triangles
+          << ", \"strands\": " << s.strands << ", \"segments\": " << s.segments << ",\n  \"fragments\": " << s.fragments
+          << ", \"depth_culled\": " << s.depth_culled << ", \"pool_overflow\": " << s.pool_overflow
+          << ", \"pixel_overflow\": " << s.pixel_overflow << ", \"max_list\": " << s.max_list << ",\n  \"bands\": "
+          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << "\n}\n";
+        if (!f) return fail(path + ": write failed");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        return fail(path + ": cannot rename the temporary file into place");
+    }
+    return {};
+}
+
+int main(int argc, char** argv) {
+    std::string scene_path, output = "filiform.png", stats_path;
+    RenderSettings settings;
+    std::optional<uint32_t> width, height;
+    uint32_t frames = 1;
+    bool quiet = false, validation = false;
+    auto bad = [&](const std::string& msg) {
+        std::fprintf(stderr, "filiform-render: %s\n", msg.c_str());
+        return 2;
+    };
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+        auto uint_opt = [&](uint32_t& dst) {
+            const char* v = value();
+            return parse_uint(v, dst);
+        };
+        if (a == "-h" || a == "--help") {
+            std::fputs(usage, stdout);
+            return 0;
+        } else if (a == "-o" || a == "--output") {
+            const char* v = value();
+            if (!v) return bad(a + ": expects a file name");
+            output = v;
+        } else if (a == "--width" || a == "--height") {
+            uint32_t v;
+            if (!uint_opt(v) || v == 0) return bad(a + ": expects a positive integer");
+            (a == "--width" ? width : height) = v;
+        } else if (a == "--surfaces") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m == "rayquery") settings.surfaces = SurfacePath::rayquery;
+            else if (m == "bvh") settings.surfaces = SurfacePath::bvh;
+            else if (m == "auto") settings.surfaces = SurfacePath::automatic;
+            else return bad("--surfaces: expects rayquery, bvh or auto, got '" + m + "'");
+        } else if (a == "--shadow-res") {
+            if (!uint_opt(settings.shadow_res)) return bad("--shadow-res: expects a positive integer");
+        } else if (a == "--pcf") {
+            if (!uint_opt(settings.pcf)) return bad("--pcf: expects a positive integer");
+        } else if (a == "--spp") {
+            if (!uint_opt(settings.surface_spp)) return bad("--spp: expects a positive integer");
+        } else if (a == "--max-per-pixel") {
+            if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
+        } else if (a == "--fragment-budget") {
+            uint32_t mib;
+            if (!uint_opt(mib) || mib == 0) return bad("--fragment-budget: expects MiB, a positive integer");
+            settings.fragment_budget = uint64_t(mib) << 20;
+        } else if (a == "--hair-shadows") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m != "on" && m != "off") return bad("--hair-shadows: expects on or off");
+            settings.hair_shadows = m == "on";
+        } else if (a == "--no-hair") {
+            settings.hair = false;
+        } else if (a == "--frames") {
+            if (!uint_opt(frames) || frames == 0) return bad("--frames: expects a positive integer");
+        } else if (a == "--stats") {
+            const char* v = value();
+            if (!v) return bad("--stats: expects a file name");
+            stats_path = v;
+        } else if (a == "--validation") {
+            validation = true;
+        } else if (a == "-q" || a == "--quiet") {
+            quiet = true;
+        } else if (!a.empty() && a[0] == '-') {
+            return bad("unknown option '" + a + "' (see --help)");
+        } else if (scene_path.empty()) {
+            scene_path = a;
+        } else {
+            return bad("more than one scene file given ('" + scene_path + "', '" + a + "')");
+        }
+    }
+    auto say = [&](const std::string& s) {
+        if (!quiet) std::fprintf(stderr, "%s\n", s.c_str());
+    };
+    auto error = [&](const Error& e) {
+        std::fprintf(stderr, "filiform-render: error: %s\n", e.message.c_str());
+        return 1;
+    };
+
+    Scene scene;
+    if (scene_path.empty()) {
+        scene = default_scene();
+        say("scene: built-in default (a head of hair over a ground plane, spot light)");
+    } else {
+        auto parsed = load_scene_file(scene_path);
+        if (!parsed) return error(parsed.error());
+        for (auto& w : parsed->warnings) std::fprintf(stderr, "filiform-render: warning: %s\n", w.c_str());
+        scene = std::move(parsed->scene);
+        say("scene: " + scene_path);
+    }
+    if (width) scene.camera.width = *width;
+    if (height) scene.camera.height = *height;
+
+    auto geometry = load_geometry(scene, [&](const std::string& s) { say("  " + s); });
+    if (!geometry) return error(geometry.error());
+
+    vk::ContextOptions opts;
+    opts.validation = validation;
+    auto ctx = vk::Context::create(opts);
+    if (!ctx) return error(ctx.error());
+    auto renderer = Renderer::create(**ctx, scene, *geometry, settings);
+    if (!renderer) return error(renderer.error());
+    say("device: " + (*ctx)->device_name + ", surfaces: " + ((*renderer)->ray_query() ? "ray queries" : "compute BVH") +
+        (settings.surfaces == SurfacePath::automatic ? " (auto)" : ""));
+    say("scene: " + std::to_string(geometry->triangle_count()) + " triangles, " +
+        std::to_string(geometry->strands.strand_count()) + " strands, " +
+        std::to_string(geometry->strands.segment_count()) + " segments; " + std::to_string(scene.camera.width) + "x" +
+        std::to_string(scene.camera.height));
+
+    FrameStats stats;
+    Result<FrameImage> image = fail("no frame rendered");
+    for (uint32_t i = 0; i < frames; ++i) {
+        if (frames > 1 && isatty(2) && !quiet) std::fprintf(stderr, "\rframe %u/%u", i + 1, frames);
+        image = (*renderer)->render(&stats);
+        if (!image) return error(image.error());
+    }
+    if (frames > 1 && isatty(2) && !quiet) std::fprintf(stderr, "\n");
+    if ((*ctx)->validation_messages() > 0)
+        std::fprintf(stderr, "filiform-render: %u validation message(s)\n", (*ctx)->validation_messages());
+
+    for (auto& [name, ms] : stats.passes) say("  " + name + ": " + std::to_string(ms) + " ms");
+    say("  gpu total: " + std::to_string(stats.gpu_ms) + " ms, wall " + std::to_string(stats.wall_ms) + " ms");
+    if (stats.segments > 0) {
+        say("  fragments: " + std::to_string(stats.fragments) + " stored (" + std::to_string(stats.pool_bytes >> 20) +
+            " MiB pool, " + std::to_string(stats.bands) + " band(s)), " + std::to_string(stats.depth_culled) +
+            " behind surfaces, longest list " + std::to_string(stats.max_list));
+        if (stats.pixel_overflow)
+            say("  per-pixel limit: " + std::to_string(stats.pixel_overflow) + " pixel(s) over " +
+                std::to_string(settings.max_per_pixel) + " fragments, farthest merged");
+        if (stats.pool_overflow)
+            std::fprintf(stderr, "filiform-render: warning: %llu fragment(s) dropped: a single image row exceeds the "
+                         "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
+    }
+    auto written = write_frame(output, *image);
+    if (!written) return error(written.error());
+    say("wrote " + output);
+    if (!stats_path.empty()) {
+        auto ok = write_stats(stats_path, stats);
+        if (!ok) return error(ok.error());
+    }
+    return (*ctx)->validation_messages() > 0 ? 3 : 0;
+}

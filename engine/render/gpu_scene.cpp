@@ -1,0 +1,192 @@
+#include "render/gpu_scene.h"
+
+#include <chrono>
+
+#include "accel/bvh.h"
+#include "ff_shared.h"
+
+namespace ff {
+
+AccelStructure& AccelStructure::operator=(AccelStructure&& o) noexcept {
+    if (this != &o) {
+        reset();
+        std::swap(handle, o.handle);
+        std::swap(address, o.address);
+        std::swap(ctx, o.ctx);
+        storage = std::move(o.storage);
+    }
+    return *this;
+}
+
+void AccelStructure::reset() {
+    if (ctx && handle) ctx->destroy_as(ctx->device, handle, nullptr);
+    handle = VK_NULL_HANDLE;
+    address = 0;
+    storage.reset();
+    ctx = nullptr;
+}
+
+static double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Builds one acceleration structure and waits for it (scene upload is not on the frame path).
+static Result<AccelStructure> build_as(vk::Context& ctx, VkAccelerationStructureTypeKHR type,
+                                       const VkAccelerationStructureGeometryKHR& geometry, uint32_t primitive_count) {
+    VkAccelerationStructureBuildGeometryInfoKHR info{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+    info.type = type;
+    info.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+    info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+    info.geometryCount = 1;
+    info.pGeometries = &geometry;
+    VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
+    ctx.get_as_build_sizes(ctx.device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &info, &primitive_count, &sizes);
+
+    AccelStructure as;
+    as.ctx = &ctx;
+    FF_TRY(storage, vk::Buffer::create(ctx, std::max<VkDeviceSize>(sizes.accelerationStructureSize, 256),
+                                       VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR, vk::Memory::gpu,
+                                       "acceleration structure"));
+    as.storage = std::move(storage);
+    VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
+    ci.buffer = as.storage.handle;
+    ci.size = sizes.accelerationStructureSize;
+    ci.type = type;
+    FF_VK(ctx.create_as(ctx.device, &ci, nullptr, &as.handle));
+
+    // Scratch must be aligned to minAccelerationStructureScratchOffsetAlignment: over-allocate and align.
+    VkPhysicalDeviceAccelerationStructurePropertiesKHR asp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_PROPERTIES_KHR};
+    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    p2.pNext = &asp;
+    vkGetPhysicalDeviceProperties2(ctx.physical, &p2);
+    VkDeviceSize align = std::max<VkDeviceSize>(asp.minAccelerationStructureScratchOffsetAlignment, 1);
+    FF_TRY(scratch, vk::Buffer::create(ctx, std::max<VkDeviceSize>(sizes.buildScratchSize, 1) + align, 0,
+                                       vk::Memory::gpu, "acceleration structure scratch"));
+    info.dstAccelerationStructure = as.handle;
+    info.scratchData.deviceAddress = (scratch.address + align - 1) / align * align;
+    VkAccelerationStructureBuildRangeInfoKHR range{primitive_count, 0, 0, 0};
+    const VkAccelerationStructureBuildRangeInfoKHR* ranges = &range;
+    ctx.run([&](VkCommandBuffer cmd) { ctx.cmd_build_as(cmd, 1, &info, &ranges); });
+    VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+    ai.accelerationStructure = as.handle;
+    as.address = ctx.get_as_address(ctx.device, &ai);
+    return as;
+}
+
+Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query) {
+    GpuScene s;
+    s.bounds = geo.bounds;
+
+    // Triangles, flattened in mesh order; mesh m's triangles start at mesh_first[m].
+    std::vector<glm::vec4> pos, nrm;
+    std::vector<glm::vec3> soup;
+    std::vector<gpu::GpuMeshMaterial> mats;
+    std::vector<uint32_t> mesh_first;
+    for (size_t m = 0; m < geo.meshes.size(); ++m) {
+        const Mesh& mesh = geo.meshes[m];
+        mesh_first.push_back(uint32_t(pos.size() / 3));
+        mats.push_back({glm::vec4(mesh.color, 1.0f)});
+        for (size_t i = 0; i < mesh.indices.size(); ++i) {
+            uint32_t v = mesh.indices[i];
+            pos.emplace_back(mesh.positions[v], i % 3 == 0 ? float(m) : 0.0f);
+            nrm.emplace_back(mesh.normals[v], 0.0f);
+            soup.push_back(mesh.positions[v]);
+        }
+    }
+    s.triangle_count = uint32_t(pos.size() / 3);
+    constexpr VkBufferUsageFlags as_input = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
+    FF_TRY(tri_pos, vk::upload_new(ctx, std::span<const glm::vec4>(pos), as_input, "triangle positions"));
+    FF_TRY(tri_nrm, vk::upload_new(ctx, std::span<const glm::vec4>(nrm), 0, "triangle normals"));
+    FF_TRY(mm, vk::upload_new(ctx, std::span<const gpu::GpuMeshMaterial>(mats), 0, "mesh materials"));
+    s.tri_pos = std::move(tri_pos);
+    s.tri_nrm = std::move(tri_nrm);
+    s.mesh_materials = std::move(mm);
+
+    auto t0 = std::chrono::steady_clock::now();
+    Bvh bvh = build_bvh(soup);
+    s.bvh_build_ms = ms_since(t0);
+    FF_TRY(nodes, vk::upload_new(ctx, std::span<const gpu::GpuBvhNode>(bvh.nodes), 0, "BVH nodes"));
+    FF_TRY(prims, vk::upload_new(ctx, std::span<const uint32_t>(bvh.prims), 0, "BVH primitives"));
+    s.bvh_nodes = std::move(nodes);
+    s.bvh_prims = std::move(prims);
+
+    if (build_ray_query && ctx.has_ray_query) {
+        t0 = std::chrono::steady_clock::now();
+        std::vector<VkAccelerationStructureInstanceKHR> instances;
+        for (size_t m = 0; m < geo.meshes.size(); ++m) {
+            uint32_t count = uint32_t(geo.meshes[m].triangle_count());
+            if (count == 0) continue;
+            VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+            g.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
+            g.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;
+            auto& tri = g.geometry.triangles;
+            tri.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR;
+            tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
+            tri.vertexData.deviceAddress = s.tri_pos.address + VkDeviceAddress(mesh_first[m]) * 3 * sizeof(glm::vec4);
+            tri.vertexStride = sizeof(glm::vec4);
+            tri.maxVertex = count * 3 - 1;
+            tri.indexType = VK_INDEX_TYPE_NONE_KHR;
+            FF_TRY(blas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, g, count));
+            VkAccelerationStructureInstanceKHR inst{};
+            inst.transform.matrix[0][0] = inst.transform.matrix[1][1] = inst.transform.matrix[2][2] = 1.0f;
+            inst.instanceCustomIndex = mesh_first[m];  // global id = custom index + primitive index
+            inst.mask = 0xff;
+            inst.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR | VK_GEOMETRY_INSTANCE_FORCE_OPAQUE_BIT_KHR;
+            inst.accelerationStructureReference = blas.address;
+            instances.push_back(inst);
+            s.blas.push_back(std::move(blas));
+        }
+        FF_TRY(ibuf, vk::upload_new(ctx, std::span<const VkAccelerationStructureInstanceKHR>(instances), as_input,
+                                    "TLAS instances"));
+        VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+        g.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+        g.geometry.instances.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR;
+        g.geometry.instances.data.deviceAddress = ibuf.address;
+        FF_TRY(tlas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, g, uint32_t(instances.size())));
+        s.tlas = std::move(tlas);
+        s.has_tlas = true;
+        s.accel_build_ms = ms_since(t0);
+    }
+
+    // Strands: points (xyz + diameter), colours (Kd + opacity), segments, per-strand material.
+    const StrandSet& st = geo.strands;
+    std::vector<glm::vec4> points(st.point_count()), colors(st.point_count());
+    for (size_t i = 0; i < st.point_count(); ++i) {
+        points[i] = glm::vec4(st.points[i], st.thickness[i]);
+        colors[i] = glm::vec4(st.color[i], 1.0f - st.transparency[i]);
+    }
+    std::vector<glm::uvec2> segs;
+    segs.reserve(st.segment_count());
+    for (uint32_t k = 0; k < st.strand_count(); ++k) {
+        uint32_t a = st.first[k], b = st.first[k + 1];
+        for (uint32_t i = a; i + 1 < b; ++i) {
+            uint32_t flags = (i == a ? FF_SEG_ROOT : 0u) | (i + 2 == b ? FF_SEG_TIP : 0u);
+            segs.emplace_back(i, k | flags);
+        }
+    }
+    std::vector<gpu::GpuHairMaterial> hm;
+    for (auto& m : geo.materials)
+        hm.push_back({glm::vec4(m.ambient, 0.0f), glm::vec4(m.specular, m.shininess), glm::vec4(m.shift_rad, 0, 0, 0)});
+    if (st.strand_count() > FF_SEG_STRAND_MASK) return fail("scene: hair: more than 2^30 strands");
+    VkDeviceSize limit = ctx.properties.limits.maxStorageBufferRange;
+    if (points.size() * sizeof(glm::vec4) > limit)
+        return fail("scene: hair: " + std::to_string(points.size()) + " points need " +
+                    std::to_string(points.size() * 16 >> 20) + " MiB, over the device's storage buffer limit of " +
+                    std::to_string(limit >> 20) + " MiB");
+    FF_TRY(pb, vk::upload_new(ctx, std::span<const glm::vec4>(points), 0, "hair points"));
+    FF_TRY(cb, vk::upload_new(ctx, std::span<const glm::vec4>(colors), 0, "hair colours"));
+    FF_TRY(sb, vk::upload_new(ctx, std::span<const glm::uvec2>(segs), 0, "hair segments"));
+    FF_TRY(smb, vk::upload_new(ctx, std::span<const uint32_t>(geo.strand_material), 0, "strand materials"));
+    FF_TRY(hmb, vk::upload_new(ctx, std::span<const gpu::GpuHairMaterial>(hm), 0, "hair materials"));
+    s.points = std::move(pb);
+    s.colors = std::move(cb);
+    s.segments = std::move(sb);
+    s.strand_material = std::move(smb);
+    s.hair_materials = std::move(hmb);
+    s.point_count = uint32_t(points.size());
+    s.segment_count = uint32_t(segs.size());
+    s.strand_count = uint32_t(st.strand_count());
+    return s;
+}
+
+}  // namespace ff

@@ -1,0 +1,44 @@
+// Scene geometry on the device: triangles (+ BVH, + BLAS/TLAS where ray queries are used) and
+// strands. Uploaded once per scene; passes only read it.
+#pragma once
+
+#include <vector>
+
+#include "scene/scene_geometry.h"
+#include "vk/resources.h"
+
+namespace ff {
+
+// A Vulkan acceleration structure and the buffer that holds it.
+class AccelStructure {
+public:
+    AccelStructure() = default;
+    AccelStructure(AccelStructure&& o) noexcept { *this = std::move(o); }
+    AccelStructure& operator=(AccelStructure&& o) noexcept;
+    ~AccelStructure() { reset(); }
+    void reset();
+
+    VkAccelerationStructureKHR handle = VK_NULL_HANDLE;
+    VkDeviceAddress address = 0;
+    vk::Buffer storage;
+    vk::Context* ctx = nullptr;
+};
+
+struct GpuScene {
+    // Meshes: 3 vec4 per triangle (w of the first = mesh index), 3 normals, one albedo per mesh.
+    vk::Buffer tri_pos, tri_nrm, mesh_materials;
+    vk::Buffer bvh_nodes, bvh_prims;
+    uint32_t triangle_count = 0;
+    std::vector<AccelStructure> blas;
+    AccelStructure tlas;
+    bool has_tlas = false;
+    // Strands.
+    vk::Buffer points, colors, segments, strand_material, hair_materials;
+    uint32_t point_count = 0, segment_count = 0, strand_count = 0;
+    Bounds bounds;
+    double bvh_build_ms = 0.0, accel_build_ms = 0.0;
+};
+
+Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geometry, bool build_ray_query);
+
+}  // namespace ff

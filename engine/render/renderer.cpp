@@ -1,0 +1,174 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "render/frame_constants.h"
+
+namespace ff {
+
+Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
+                                                   const RenderSettings& settings) {
+    std::unique_ptr<Renderer> r(new Renderer());
+    r->ctx_ = &ctx;
+    r->scene_ = scene;
+    r->settings_ = settings;
+    const uint32_t w = scene.camera.width, h = scene.camera.height;
+    uint32_t limit = ctx.properties.limits.maxImageDimension2D;
+    if (w == 0 || h == 0 || w > limit || h > limit)
+        return fail("camera.width/height: " + std::to_string(w) + "x" + std::to_string(h) +
+                    " exceeds the device limit of " + std::to_string(limit) + " per side");
+    if (uint64_t(w) * h * 16 > ctx.properties.limits.maxStorageBufferRange)
+        return fail("camera.width/height: " + std::to_string(w) + "x" + std::to_string(h) +
+                    " needs colour buffers over the device's storage buffer limit");
+    if (scene.lights.size() > FF_MAX_LIGHTS)
+        return fail("lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
+                    std::to_string(FF_MAX_LIGHTS) + " are supported");
+    if (settings.pcf < 1 || settings.pcf > 15) return fail("pcf: kernel size must be in 1..15");
+    if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
+    if (settings.max_per_pixel < 1 || settings.max_per_pixel > 256)
+        return fail("max-per-pixel: must be in 1..256");
+
+    bool rq = false;
+    switch (settings.surfaces) {
+        case SurfacePath::automatic: rq = ctx.has_ray_query; break;
+        case SurfacePath::bvh: rq = false; break;
+        case SurfacePath::rayquery:
+            if (!ctx.has_ray_query)
+                return fail("surfaces: rayquery requested, but " + ctx.device_name +
+                            " has no VK_KHR_ray_query + VK_KHR_acceleration_structure (use --surfaces bvh)");
+            rq = true;
+            break;
+    }
+    FF_TRY(gpu, upload_scene(ctx, geometry, rq));
+    r->gpu_ = std::move(gpu);
+    FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, uint32_t(std::max<size_t>(scene.lights.size(), 1))));
+    r->shadow_ = std::move(shadow);
+    FF_TRY(surface, SurfacePass::create(ctx, rq));
+    r->surface_ = std::move(surface);
+    FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
+    r->strands_ = std::move(strands);
+    FF_TRY(resolve, ResolvePass::create(ctx));
+    r->resolve_ = std::move(resolve);
+    FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
+    r->timer_ = std::move(timer);
+
+    uint64_t px = uint64_t(w) * h;
+    FF_TRY(frame, vk::Buffer::create(ctx, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::Memory::host,
+                                     "frame constants"));
+    FF_TRY(sc, vk::Buffer::create(ctx, px * 16, 0, vk::Memory::gpu, "surface colour"));
+    FF_TRY(sd, vk::Buffer::create(ctx, px * 4, 0, vk::Memory::gpu, "surface depth"));
+    FF_TRY(oc, vk::Buffer::create(ctx, px * 16, 0, vk::Memory::gpu, "output colour"));
+    FF_TRY(od, vk::Buffer::create(ctx, px * 4, 0, vk::Memory::gpu, "output depth"));
+    r->frame_ = std::move(frame);
+    r->surface_color_ = std::move(sc);
+    r->surface_depth_ = std::move(sd);
+    r->out_color_ = std::move(oc);
+    r->out_depth_ = std::move(od);
+    return r;
+}
+
+void Renderer::set_camera(const CameraDesc& camera) {
+    FF_CHECK(camera.width == scene_.camera.width && camera.height == scene_.camera.height);
+    scene_.camera = camera;
+}
+
+void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
+    const uint32_t h = scene_.camera.height;
+    for (uint32_t b = 0; b < bands; ++b) {
+        uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
+        if (y0 == y1) continue;
+        timer_.begin(cmd, "strands");
+        if (settings_.hair)
+            strands_.record_band(cmd, frame_, gpu_, shadow_.composite, surface_depth_, y0, y1, b);
+        else
+            strands_.record_band(cmd, frame_, GpuScene{}, shadow_.composite, surface_depth_, y0, y1, b);
+        timer_.end(cmd);
+        timer_.begin(cmd, "resolve");
+        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1,
+                             settings_.max_per_pixel, b);
+        timer_.end(cmd);
+    }
+}
+
+Result<FrameImage> Renderer::render(FrameStats* stats) {
+    auto t0 = std::chrono::steady_clock::now();
+    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
+    gpu::GpuFrame f = make_frame(scene_, gpu_.bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
+    std::memcpy(frame_.mapped, &f, sizeof(f));
+
+    std::map<std::string, double> ms;
+    std::vector<std::string> order;
+    auto collect = [&]() {
+        for (auto& [name, t] : timer_.results()) {
+            if (!ms.count(name)) order.push_back(name);
+            ms[name] += t;
+        }
+    };
+    ctx_->run([&](VkCommandBuffer cmd) {
+        timer_.begin_frame(cmd);
+        if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, gpu_);
+        shadow_.record_hair(cmd, timer_, frame_, gpu_, settings_.hair && settings_.hair_shadows);
+        surface_.record(cmd, timer_, frame_, gpu_, shadow_.composite, surface_color_, surface_depth_, w, h);
+        record_bands(cmd, bands_);
+    });
+    mesh_shadows_valid_ = true;
+    collect();
+
+    // Did a band overflow the node pool? Then split the frame finer and build the lists again
+    // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
+    auto* counters = static_cast<const uint32_t*>(strands_.stats.mapped);
+    uint32_t retries = 0;
+    while (true) {
+        uint64_t worst = 0;
+        for (uint32_t b = 0; b < bands_; ++b) worst = std::max<uint64_t>(worst, counters[b * FF_STAT_COUNT + FF_STAT_FRAGMENTS]);
+        if (worst <= strands_.capacity || bands_ >= h) break;
+        uint32_t next = uint32_t(std::min<uint64_t>(h, (uint64_t(bands_) * worst * 5 / 4) / strands_.capacity + 1));
+        bands_ = std::max(next, bands_ + 1);
+        ++retries;
+        ctx_->run([&](VkCommandBuffer cmd) {
+            timer_.begin_frame(cmd);
+            record_bands(cmd, bands_);
+        });
+        collect();
+    }
+
+    FrameImage img;
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(size_t(w) * h);
+    img.depth.resize(size_t(w) * h);
+    vk::download(*ctx_, out_color_, img.rgba.data(), img.rgba.size() * sizeof(glm::vec4));
+    vk::download(*ctx_, out_depth_, img.depth.data(), img.depth.size() * sizeof(float));
+
+    if (stats) {
+        *stats = FrameStats{};
+        stats->device = ctx_->device_name;
+        stats->surface_path = surface_.ray_query ? "rayquery" : "bvh";
+        for (auto& name : order) {
+            stats->passes.emplace_back(name, ms[name]);
+            stats->gpu_ms += ms[name];
+        }
+        stats->width = w;
+        stats->height = h;
+        stats->triangles = gpu_.triangle_count;
+        stats->strands = gpu_.strand_count;
+        stats->segments = gpu_.segment_count;
+        stats->bands = bands_;
+        stats->retries = retries;
+        stats->pool_bytes = strands_.nodes.size;
+        for (uint32_t b = 0; b < bands_; ++b) {
+            const uint32_t* c = counters + b * FF_STAT_COUNT;
+            stats->fragments += std::min<uint64_t>(c[FF_STAT_FRAGMENTS], strands_.capacity);
+            stats->pool_overflow += c[FF_STAT_POOL_OVERFLOW];
+            stats->pixel_overflow += c[FF_STAT_PIXEL_OVERFLOW];
+            stats->depth_culled += c[FF_STAT_DEPTH_CULLED];
+            stats->max_list = std::max<uint64_t>(stats->max_list, c[FF_STAT_MAX_LIST]);
+        }
+        stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return img;
+}
+
+}  // namespace ff

@@ -1,0 +1,48 @@
+// One frame of filiform, as a short sequence of passes (README "How a frame is made"):
+//   shadow.mesh -> shadow.hair -> shadow.composite -> surface -> [strands -> resolve] per band
+// The CLI, the viewer and the tests all render through this class.
+#pragma once
+
+#include <memory>
+
+#include "io/image_io.h"
+#include "render/resolve_pass.h"
+#include "render/shadow_pass.h"
+#include "render/strand_pass.h"
+#include "render/surface_pass.h"
+
+namespace ff {
+
+class Renderer {
+public:
+    static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
+                                                    const RenderSettings& settings);
+    // Renders one frame and reads it back.
+    Result<FrameImage> render(FrameStats* stats = nullptr);
+
+    // Moves the camera (same image size). Lights and shadow buffers are unaffected.
+    void set_camera(const CameraDesc& camera);
+    const Scene& scene() const { return scene_; }
+    const RenderSettings& settings() const { return settings_; }
+    const GpuScene& gpu_scene() const { return gpu_; }
+    bool ray_query() const { return surface_.ray_query; }
+
+private:
+    Renderer() = default;
+    void record_bands(VkCommandBuffer cmd, uint32_t bands);
+
+    vk::Context* ctx_ = nullptr;
+    Scene scene_;
+    RenderSettings settings_;
+    GpuScene gpu_;
+    ShadowPass shadow_;
+    SurfacePass surface_;
+    StrandPass strands_;
+    ResolvePass resolve_;
+    vk::Timer timer_;
+    vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
+    bool mesh_shadows_valid_ = false;
+    uint32_t bands_ = 1;  // kept between frames: the next frame starts with what the last one needed
+};
+
+}  // namespace ff

@@ -1,0 +1,20 @@
+// Resolve pass (seed Eq. 13.5): per pixel, sort the band's fragments by depth and blend them back to
+// front over the hairless layer, then composite over the background.
+#pragma once
+
+#include "render/strand_pass.h"
+
+namespace ff {
+
+class ResolvePass {
+public:
+    static Result<ResolvePass> create(vk::Context& ctx);
+    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const vk::Buffer& surface_color,
+                     const vk::Buffer& surface_depth, const StrandPass& strands, const vk::Buffer& out_color,
+                     const vk::Buffer& out_depth, uint32_t y0, uint32_t y1, uint32_t max_per_pixel, uint32_t stats_slot);
+
+private:
+    vk::Pipeline pipeline_;
+};
+
+}  // namespace ff

@@ -1,0 +1,47 @@
+// What a frame can vary, and what it reports.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ff {
+
+enum class SurfacePath { automatic, rayquery, bvh };
+
+struct RenderSettings {
+    SurfacePath surfaces = SurfacePath::automatic;  // automatic prefers ray queries
+    uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
+    uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
+    uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
+    uint32_t max_per_pixel = 64;     // fragments sorted exactly per pixel; farther ones are merged
+    uint64_t fragment_budget = 256ull << 20;  // bytes for the fragment node pool (capped by the device)
+    // Shadow biases, in shadow texels (README "Shadows"): meshes move the lookup point along the
+    // normal and subtract a depth bias; strands subtract a depth bias only.
+    float mesh_normal_offset = 1.5f;
+    float mesh_depth_bias = 1.0f;
+    float hair_depth_bias = 3.0f;
+    bool hair_shadows = true;        // hair drawn into the composite shadow buffers
+    bool hair = true;                // draw the strands at all
+};
+
+struct FrameStats {
+    std::string device;
+    std::string surface_path;            // "rayquery" or "bvh"
+    std::vector<std::pair<std::string, double>> passes;  // GPU milliseconds per pass
+    double gpu_ms = 0.0;                 // sum of the passes
+    double wall_ms = 0.0;                // CPU wall time of the frame (submit to readback)
+    uint32_t width = 0, height = 0;
+    uint64_t triangles = 0, strands = 0, segments = 0;
+    uint64_t fragments = 0;              // hair fragments stored
+    uint64_t depth_culled = 0;           // hair fragments behind the hairless surfaces
+    uint64_t pool_overflow = 0;          // fragments dropped because a one-row band overflowed the pool
+    uint64_t pixel_overflow = 0;         // pixels whose list exceeded max_per_pixel (tail merged)
+    uint64_t max_list = 0;               // longest per-pixel list
+    uint32_t bands = 1;                  // screen bands the strand pass was split into
+    uint64_t pool_bytes = 0;             // size of the fragment node pool
+    uint32_t retries = 0;                // strand passes re-run with more bands after an overflow
+};
+
+}  // namespace ff

@@ -1,0 +1,132 @@
+#include "render/shadow_pass.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "ff_shared.h"
+
+namespace ff {
+
+Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t lights) {
+    ShadowPass p;
+    p.ctx_ = &ctx;
+    p.res = res;
+    p.lights = lights;
+    uint32_t limit = ctx.properties.limits.maxImageDimension2D;
+    if (res < 16 || res > limit)
+        return fail("shadow_res: " + std::to_string(res) + " is outside 16.." + std::to_string(limit) +
+                    " (the device's largest image)");
+    uint64_t bytes = uint64_t(res) * res * std::max(lights, 1u) * sizeof(float);
+    uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    if (bytes > range)
+        return fail("shadow_res: " + std::to_string(lights) + " light(s) at " + std::to_string(res) + "^2 need " +
+                    std::to_string(bytes >> 20) + " MiB per shadow buffer, over the device's storage buffer limit of " +
+                    std::to_string(range >> 20) + " MiB; lower --shadow-res");
+    FF_TRY(mesh, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hairless shadow"));
+    FF_TRY(hair, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hair shadow"));
+    FF_TRY(comp, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "composite shadow"));
+    p.mesh_depth = std::move(mesh);
+    p.hair_depth = std::move(hair);
+    p.composite = std::move(comp);
+    FF_TRY(img, vk::Image::create(ctx, res, res, VK_FORMAT_D32_SFLOAT,
+                                  VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                  VK_IMAGE_ASPECT_DEPTH_BIT, "shadow depth"));
+    p.depth_image_ = std::move(img);
+    FF_TRY(mesh_pipe, vk::Pipeline::depth_only(ctx, "shadow_mesh.vert", "shadow_mesh.frag",
+                                               {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                               sizeof(uint32_t), VK_FORMAT_D32_SFLOAT));
+    FF_TRY(hair_pipe, vk::Pipeline::compute(ctx, "shadow_hair.comp",
+                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                            2 * sizeof(uint32_t)));
+    FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
+                                            {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                            sizeof(uint32_t)));
+    p.mesh_ = std::move(mesh_pipe);
+    p.hair_ = std::move(hair_pipe);
+    p.composite_ = std::move(comp_pipe);
+    return p;
+}
+
+static void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    b.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT | VK_ACCESS_2_MEMORY_READ_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    b.dstAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT | VK_ACCESS_2_MEMORY_READ_BIT;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.image = image;
+    b.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.imageMemoryBarrierCount = 1;
+    di.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &di);
+}
+
+void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene) {
+    timer.begin(cmd, "shadow.mesh");
+    if (scene.triangle_count == 0) {
+        vkCmdFillBuffer(cmd, mesh_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
+    }
+    for (uint32_t i = 0; i < lights && scene.triangle_count > 0; ++i) {
+        image_barrier(cmd, depth_image_.handle, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+        VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        depth.imageView = depth_image_.view;
+        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        depth.clearValue.depthStencil = {float(FF_SHADOW_EMPTY), 0};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {res, res}};
+        ri.layerCount = 1;
+        ri.pDepthAttachment = &depth;
+        vkCmdBeginRendering(cmd, &ri);
+        VkViewport vp{0, 0, float(res), float(res), 0.0f, 1.0f};
+        VkRect2D sc{{0, 0}, {res, res}};
+        vkCmdSetViewport(cmd, 0, 1, &vp);
+        vkCmdSetScissor(cmd, 0, 1, &sc);
+        mesh_.bind(cmd, {{&frame}, {&scene.tri_pos}});
+        mesh_.push(cmd, i);
+        vkCmdDraw(cmd, scene.triangle_count * 3, 1, 0, 0);
+        vkCmdEndRendering(cmd);
+        // The depth image is copied into light i's slot of the hairless buffer, then reused.
+        image_barrier(cmd, depth_image_.handle, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = VkDeviceSize(i) * res * res * sizeof(float);
+        copy.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        copy.imageExtent = {res, res, 1};
+        vkCmdCopyImageToBuffer(cmd, depth_image_.handle, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mesh_depth.handle, 1,
+                               &copy);
+    }
+    vk::barrier(cmd);  // the composite reads the hairless maps
+    timer.end(cmd);
+}
+
+void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
+                             bool draw_hair) {
+    timer.begin(cmd, "shadow.hair");
+    vkCmdFillBuffer(cmd, hair_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
+    vk::barrier(cmd);  // the clear lands before the atomicMin writes
+    if (draw_hair && scene.segment_count > 0) {
+        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}});
+        for (uint32_t i = 0; i < lights; ++i) {
+            uint32_t push[2] = {i, scene.segment_count};
+            hair_.push(cmd, push, sizeof(push));
+            vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+        }
+        vk::barrier(cmd);  // the composite reads the finished hair maps
+    }
+    timer.end(cmd);
+    timer.begin(cmd, "shadow.composite");
+    uint32_t count = res * res * lights;
+    composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}});
+    composite_.push(cmd, count);
+    if (count > 0) vkCmdDispatch(cmd, std::min<uint32_t>((count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+    vk::barrier(cmd);  // surfaces and strands read the composite
+    timer.end(cmd);
+}
+
+}  // namespace ff

@@ -1,0 +1,55 @@
+#include "render/strand_pass.h"
+
+#include <algorithm>
+
+#include "ff_shared.h"
+
+namespace ff {
+
+Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
+                                      uint32_t max_bands) {
+    StrandPass p;
+    p.width = width;
+    p.height = height;
+    p.max_bands = max_bands;
+    uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    uint64_t pool = std::min<uint64_t>(budget_bytes, range) / sizeof(gpu::GpuFragment) * sizeof(gpu::GpuFragment);
+    if (pool < sizeof(gpu::GpuFragment) * 1024) return fail("fragment budget: at least 16 KiB is needed");
+    p.capacity = uint32_t(std::min<uint64_t>(pool / sizeof(gpu::GpuFragment), 0xfffffff0u));
+    uint64_t head_bytes = uint64_t(width) * height * sizeof(uint32_t);
+    if (head_bytes > range) return fail("resolution: the per-pixel list heads exceed the device's storage buffer limit");
+    FF_TRY(h, vk::Buffer::create(ctx, head_bytes, 0, vk::Memory::gpu, "fragment list heads"));
+    FF_TRY(n, vk::Buffer::create(ctx, pool, 0, vk::Memory::gpu, "fragment node pool"));
+    FF_TRY(s, vk::Buffer::create(ctx, uint64_t(max_bands) * FF_STAT_COUNT * sizeof(uint32_t), 0, vk::Memory::host,
+                                 "fragment statistics"));
+    p.heads = std::move(h);
+    p.nodes = std::move(n);
+    p.stats = std::move(s);
+    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+    for (int i = 1; i <= 10; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
+    p.pipeline_ = std::move(pipe);
+    return p;
+}
+
+void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
+                             const vk::Buffer& shadow, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
+                             uint32_t stats_slot) {
+    FF_CHECK(stats_slot < max_bands && y0 < y1 && y1 <= height);
+    VkDeviceSize row = VkDeviceSize(width) * sizeof(uint32_t);
+    vkCmdFillBuffer(cmd, heads.handle, y0 * row, (y1 - y0) * row, FF_NIL);
+    vkCmdFillBuffer(cmd, stats.handle, VkDeviceSize(stats_slot) * FF_STAT_COUNT * 4, FF_STAT_COUNT * 4, 0);
+    vk::barrier(cmd);  // cleared heads and counters before the appends
+    if (scene.segment_count > 0) {
+        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
+                             {&scene.hair_materials}, {&shadow}, {&surface_depth}, {&heads}, {&nodes},
+                             {&stats}});
+        uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, 0};
+        pipeline_.push(cmd, push, sizeof(push));
+        uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+        vkCmdDispatch(cmd, groups, 1, 1);
+    }
+    vk::barrier(cmd);  // the resolve reads the finished lists
+}
+
+}  // namespace ff

@@ -1,0 +1,30 @@
+// Strand pass (seed 13.3.3.2): segments -> per-pixel fragment lists in a bounded node pool.
+// The pool is sized from the fragment budget and the device's storage-buffer limit. When a frame's
+// fragments do not fit, the frame is split into horizontal bands, each built and resolved on its
+// own (the renderer re-runs the pass with more bands); only a single row that overflows the pool
+// on its own drops fragments, and those are counted.
+#pragma once
+
+#include "render/gpu_scene.h"
+#include "render/settings.h"
+
+namespace ff {
+
+class StrandPass {
+public:
+    static Result<StrandPass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
+                                     uint32_t max_bands);
+    // Clears the band's list heads and counters and builds its lists. stats_slot selects this band's
+    // FF_STAT_COUNT counters in `stats`.
+    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
+                     const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot);
+
+    vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
+    uint32_t capacity = 0;           // nodes
+    uint32_t width = 0, height = 0, max_bands = 0;
+
+private:
+    vk::Pipeline pipeline_;
+};
+
+}  // namespace ff

@@ -1,0 +1,65 @@
+// Closest-hit traversal of the CPU-built BVH (engine/accel/bvh.h): a short stack, near child first.
+// The includer declares the buffers: bvh_nodes (GpuBvhNode[]), bvh_prims (uint[]), tri_pos (vec4[], 3 per triangle).
+#ifndef FF_BVH_GLSL
+#define FF_BVH_GLSL
+
+#include "intersect.glsl"
+
+#define FF_BVH_STACK 48
+
+struct Hit {
+    float t;     // < 0: miss
+    uint prim;   // global triangle id
+    vec2 uv;     // barycentrics of v1 and v2
+};
+
+Hit bvh_trace(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
+    Hit hit;
+    hit.t = -1.0;
+    hit.prim = 0u;
+    hit.uv = vec2(0.0);
+    vec3 inv_d = 1.0 / d;  // IEEE: +-inf for zero components, which the slab test handles
+    uint stack[FF_BVH_STACK];
+    uint sp = 0u;
+    uint node = 0u;
+    float best = tmax;
+    // An empty scene has a root leaf with count 0: the loop below finds nothing.
+    if (intersect_box(o, inv_d, bvh_nodes[0].lo.xyz, bvh_nodes[0].hi.xyz, tmin, best) > best) return hit;
+    while (true) {
+        GpuBvhNode n = bvh_nodes[node];
+        uint first = floatBitsToUint(n.lo.w);
+        uint count = floatBitsToUint(n.hi.w);
+        if (count > 0u) {
+            for (uint i = 0u; i < count; ++i) {
+                uint prim = bvh_prims[first + i];
+                vec3 r = intersect_triangle(o, d, tri_pos[3u * prim].xyz, tri_pos[3u * prim + 1u].xyz,
+                                            tri_pos[3u * prim + 2u].xyz);
+                if (r.x >= tmin && r.x < best) {
+                    best = r.x;
+                    hit.t = r.x;
+                    hit.prim = prim;
+                    hit.uv = r.yz;
+                    if (any_hit) return hit;
+                }
+            }
+        } else {
+            uint a = first, b = first + 1u;
+            float ta = intersect_box(o, inv_d, bvh_nodes[a].lo.xyz, bvh_nodes[a].hi.xyz, tmin, best);
+            float tb = intersect_box(o, inv_d, bvh_nodes[b].lo.xyz, bvh_nodes[b].hi.xyz, tmin, best);
+            if (ta > tb) {
+                float tt = ta; ta = tb; tb = tt;
+                uint tn = a; a = b; b = tn;
+            }
+            if (ta <= best) {
+                if (tb <= best && sp < FF_BVH_STACK) stack[sp++] = b;
+                node = a;
+                continue;
+            }
+        }
+        if (sp == 0u) break;
+        node = stack[--sp];
+    }
+    return hit;
+}
+
+#endif

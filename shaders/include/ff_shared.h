@@ -1,0 +1,125 @@
+// The GPU interface: every struct, binding number and workgroup size that crosses the C++/GLSL
+// boundary is written once, here, and included by both sides. Layouts are std430 (storage
+// buffers) and std140-compatible (uniform buffer): only vec4/mat4/uvec4 and scalar quadruples.
+#ifndef FF_SHARED_H
+#define FF_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace ff::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+using uint = uint32_t;
+#define FF_STRUCT(name) struct alignas(16) name
+#else
+#define FF_STRUCT(name) struct name
+#endif
+
+#define FF_MAX_LIGHTS 8
+#define FF_LIGHT_DIRECTIONAL 0u
+#define FF_LIGHT_SPOT 1u
+
+// Surface paths.
+#define FF_SURFACES_BVH 0u
+#define FF_SURFACES_RAYQUERY 1u
+
+// Workgroup sizes.
+#define FF_TILE_X 8
+#define FF_TILE_Y 8
+#define FF_LINEAR_GROUP 64
+
+// Shadow-buffer depths are stored as floats in [0, 1] (normalized light-space depth, see GpuLight);
+// "nothing here" is 1.0. Non-negative floats order like their bit patterns, so the hair pass can
+// atomicMin them as uints.
+#define FF_SHADOW_EMPTY 1.0
+
+// A light and its shadow buffer. Light space: origin, orthonormal axes (axis_x, axis_y, direction).
+// A world point p has light coordinates x = dot(p - origin, axis_x), y = ..., z = dot(p - origin, dir).
+//  directional: u = x * scale.x, v = y * scale.y                    (orthographic, fitted to the scene)
+//  spot:        u = x * scale.x / z, v = y * scale.y / z             (scale = 1 / tan(cone))
+// Shadow texel (column, row) = ((u, v) * 0.5 + 0.5) * res; normalized depth d = (z - near) / (far - near).
+FF_STRUCT(GpuLight) {
+    vec4 origin;     // xyz; w = type (FF_LIGHT_*)
+    vec4 direction;  // xyz unit: the direction the light travels; w = cos(cone half angle) (spot)
+    vec4 axis_x;     // xyz unit; w = scale.x
+    vec4 axis_y;     // xyz unit; w = scale.y
+    vec4 radiance;   // rgb = color * intensity; w unused
+    vec4 depth;      // x = near, y = far, z = world size of one shadow texel at z = 1 (spot) or anywhere (dir.), w unused
+    uvec4 shadow;    // x = offset of this light's map in the shadow buffers (texels), y = resolution, z, w unused
+};
+
+FF_STRUCT(GpuCamera) {
+    vec4 eye;       // xyz; w = tan(fov_y / 2)
+    vec4 forward;   // xyz unit; w = aspect (width / height)
+    vec4 right;     // xyz unit
+    vec4 up;        // xyz unit
+    uvec4 size;     // x = width, y = height
+};
+
+// Per-frame constants (uniform buffer, binding FF_BIND_FRAME in every pass).
+FF_STRUCT(GpuFrame) {
+    GpuCamera camera;
+    vec4 ambient;     // rgb: ambient light for meshes (times albedo)
+    vec4 background;  // rgba, straight: the image is composited over it
+    uvec4 counts;     // x = light count, y = surface path, z = pcf kernel size (odd, texels), w = surface spp (per axis)
+    vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels), w unused
+    GpuLight lights[FF_MAX_LIGHTS];
+};
+
+// CPU-built BVH, flattened (binned SAH; engine/accel/bvh.h). Node 0 is the root. Interior nodes have
+// count == 0 and children left_or_first and left_or_first + 1; leaves have count > 0 triangles
+// whose global ids are bvh_prims[left_or_first .. left_or_first + count).
+FF_STRUCT(GpuBvhNode) {
+    vec4 lo;   // xyz = box min; w = uintBitsToFloat(left_or_first)
+    vec4 hi;   // xyz = box max; w = uintBitsToFloat(count)
+};
+
+// Hair: points (xyz, w = diameter), per-point colour (rgb = Kd, a = opacity = 1 - transparency), and
+// one record per segment: x = index of its first point (the segment joins points x and x + 1),
+// y = strand index | FF_SEG_ROOT | FF_SEG_TIP. Per strand: the material index.
+#define FF_SEG_ROOT 0x40000000u
+#define FF_SEG_TIP 0x80000000u
+#define FF_SEG_STRAND_MASK 0x3fffffffu
+
+FF_STRUCT(GpuHairMaterial) {
+    vec4 ambient;   // rgb = Ka
+    vec4 specular;  // rgb = Ks, w = shininess n
+    vec4 params;    // x = shift psi (radians)
+};
+
+// One stored hair fragment (per-pixel linked list node): 16 bytes.
+FF_STRUCT(GpuFragment) {
+    float depth;  // distance along the primary ray
+    uint rg;      // packHalf2x16(I.r, I.g)
+    uint ba;      // packHalf2x16(I.b, A): A = coverage x opacity
+    uint next;    // index of the next node, FF_NIL at the end
+};
+#define FF_NIL 0xffffffffu
+
+// Counters written by the strand and resolve passes (one uvec4 array, read back for --stats).
+#define FF_STAT_FRAGMENTS 0      // fragments produced (stored or not)
+#define FF_STAT_POOL_OVERFLOW 1  // fragments that did not fit the node pool
+#define FF_STAT_PIXEL_OVERFLOW 2 // pixels with more fragments than the per-pixel limit (tail merged)
+#define FF_STAT_MAX_LIST 3       // longest per-pixel list
+#define FF_STAT_DEPTH_CULLED 4   // fragments behind the hairless surface
+#define FF_STAT_COUNT 8
+
+// Triangles, global ids: 3 consecutive vec4 positions (w of the first = mesh index) and 3 normals.
+// Per mesh: albedo.
+FF_STRUCT(GpuMeshMaterial) {
+    vec4 albedo;  // rgb
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(GpuLight) == 112);
+static_assert(sizeof(GpuCamera) == 80);
+static_assert(sizeof(GpuFrame) == 80 + 16 * 4 + 112 * FF_MAX_LIGHTS);
+static_assert(sizeof(GpuBvhNode) == 32);
+static_assert(sizeof(GpuHairMaterial) == 48);
+static_assert(sizeof(GpuFragment) == 16);
+}  // namespace ff::gpu
+#endif
+
+#endif

@@ -1,0 +1,29 @@
+// Shading of a point on a strand: Eq. 13.3 with S_i from the composite scene-and-hair shadow buffer.
+// The includer defines shadow_texel() (see shadow.glsl) and declares `frame`.
+#ifndef FF_HAIR_SHADING_GLSL
+#define FF_HAIR_SHADING_GLSL
+
+#include "shadow.glsl"
+#include "kajiya_kay.glsl"
+
+// p: world point, t: unit tangent (root to tip), kd: diffuse colour, m: material.
+vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
+    vec3 e = normalize(frame.camera.eye.xyz - p);
+    vec3 c = m.ambient.rgb;
+    for (uint i = 0u; i < frame.counts.x; ++i) {
+        GpuLight L = frame.lights[i];
+        bool inside;
+        vec3 l = light_vector(L, p, inside);
+        if (!inside) continue;
+        // The strand's own line is in the hair map at its own depth: the bias (in texels of depth)
+        // keeps a lit strand from shadowing itself.
+        float z = light_project(L, p).w;
+        float bias = frame.bias.z * light_texel_size(L, z) / (L.depth.y - L.depth.x);
+        float s = shadow_pcf(L, p, bias, frame.counts.z);
+        if (s <= 0.0) continue;
+        c += s * L.radiance.rgb * kajiya_kay(t, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);
+    }
+    return c;
+}
+
+#endif

@@ -1,0 +1,73 @@
+// Shadow-buffer projection and percentage-closer filtering (Reeves, Salesin & Cook 1987).
+// The includer defines `float shadow_texel(uint index)` returning the composite buffer's depth.
+#ifndef FF_SHADOW_GLSL
+#define FF_SHADOW_GLSL
+
+// World point -> (u, v, normalized depth d, light-space z). u, v in [-1, 1] inside the map.
+vec4 light_project(GpuLight L, vec3 p) {
+    vec3 rel = p - L.origin.xyz;
+    float x = dot(rel, L.axis_x.xyz);
+    float y = dot(rel, L.axis_y.xyz);
+    float z = dot(rel, L.direction.xyz);
+    vec2 uv = vec2(x * L.axis_x.w, y * L.axis_y.w);
+    if (uint(L.origin.w) == FF_LIGHT_SPOT) uv /= max(z, 1e-20);
+    return vec4(uv, (z - L.depth.x) / (L.depth.y - L.depth.x), z);
+}
+
+// World size of one shadow texel at light-space depth z.
+float light_texel_size(GpuLight L, float z) {
+    return uint(L.origin.w) == FF_LIGHT_SPOT ? L.depth.z * z : L.depth.z;
+}
+
+// Unit vector from p toward the light, and whether p is inside the light's cone (always for directional).
+vec3 light_vector(GpuLight L, vec3 p, out bool inside) {
+    if (uint(L.origin.w) == FF_LIGHT_SPOT) {
+        vec3 l = normalize(L.origin.xyz - p);
+        inside = dot(-l, L.direction.xyz) >= L.direction.w;
+        return l;
+    }
+    inside = true;
+    return -L.direction.xyz;
+}
+
+// 1D PCF weights for a kernel of k texels (k >= 1) at continuous texel coordinate x (texel i covers
+// [i, i + 1)). k samples one texel apart, each bilinear between texel centres, cover k + 1 texels
+// starting at `first`: weights (1 - f), 1, ..., 1, f, divided by k. A straight shadow edge on a texel
+// boundary therefore gives the lit fraction clamp(0.5 + distance / k, 0, 1).
+void pcf_weights_1d(float x, uint k, out int first, out float f) {
+    float start = x - 0.5 * float(k);
+    first = int(floor(start));
+    f = start - floor(start);
+}
+
+float pcf_weight(uint i, uint k, float f) {
+    if (i == 0u) return 1.0 - f;
+    if (i == k) return f;
+    return 1.0;
+}
+
+// Lit fraction of light L at world point p with normalized-depth bias `bias`.
+float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
+    vec4 q = light_project(L, p);
+    uint res = L.shadow.y;
+    if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return 1.0;  // outside the map: unshadowed
+    vec2 tc = (q.xy * 0.5 + 0.5) * float(res);
+    int fx, fy;
+    float ax, ay;
+    pcf_weights_1d(tc.x, k, fx, ax);
+    pcf_weights_1d(tc.y, k, fy, ay);
+    float d = q.z - bias;
+    float lit = 0.0;
+    for (uint j = 0u; j <= k; ++j) {
+        int ty = clamp(fy + int(j), 0, int(res) - 1);
+        float wy = pcf_weight(j, k, ay);
+        for (uint i = 0u; i <= k; ++i) {
+            int tx = clamp(fx + int(i), 0, int(res) - 1);
+            float occ = shadow_texel(L.shadow.x + uint(ty) * res + uint(tx));
+            lit += (d <= occ ? 1.0 : 0.0) * wy * pcf_weight(i, k, ax);
+        }
+    }
+    return lit / float(k * k);
+}
+
+#endif

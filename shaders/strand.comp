@@ -1,0 +1,164 @@
+#version 460
+// Strand pass (seed 13.3.3.2): one thread per segment. The segment's screen footprint (coverage.glsl)
+// is intersected with every pixel square it touches; each touched pixel whose hairless depth is
+// farther than the strand gets a fragment (depth, intensity I of Eq. 13.3, coverage A) appended to
+// its linked list. Intensity is shaded at the two ends (tangent averaged with the neighbours) and
+// interpolated; A is the exact covered fraction times the strand's opacity.
+// Only rows in [band_y0, band_y1) are stored: a frame whose fragments exceed the node pool is
+// rendered in bands (engine/render/strand_pass.cpp).
+#extension GL_GOOGLE_include_directive : require
+#include "ff_shared.h"
+#include "frame.glsl"
+#include "camera.glsl"
+#include "coverage.glsl"
+
+layout(local_size_x = FF_LINEAR_GROUP) in;
+layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = 4, std430) readonly buffer StrandMat { uint strand_material[]; };
+layout(set = 0, binding = 5, std430) readonly buffer Materials { GpuHairMaterial materials[]; };
+layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
+layout(set = 0, binding = 7, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = 8, std430) buffer Heads { uint heads[]; };
+layout(set = 0, binding = 9, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
+layout(set = 0, binding = 10, std430) buffer Stats { uint stats[]; };
+layout(push_constant) uniform Push {
+    uint segment_count;
+    uint band_y0;
+    uint band_y1;
+    uint capacity;
+    uint stats_offset;  // this band's FF_STAT_COUNT counters
+} pc;
+
+float shadow_texel(uint i) { return shadow_map[i]; }
+#include "hair_shading.glsl"
+
+const float NEAR = 1e-4;
+
+vec2 screen_dir(vec2 a, vec2 b, vec2 fallback) {
+    vec2 d = b - a;
+    float l = length(d);
+    return l > 1e-7 ? d / l : fallback;
+}
+
+// Joint edge between screen directions din and dout: unit normal (on dout's left) and half length.
+void joint(vec2 din, vec2 dout, float h, out vec2 n, out float m) {
+    vec2 bis = din + dout;
+    float bl = length(bis);
+    if (bl < 1e-4) {  // folds back on itself: a plain butt edge
+        n = vec2(-dout.y, dout.x);
+        m = h;
+        return;
+    }
+    bis /= bl;
+    n = vec2(-bis.y, bis.x);
+    // cos of half the turn angle; the same expression on both sides of the joint, so the two
+    // segments build a bit-identical shared edge. Mitres are limited to 4 half widths.
+    float c = sqrt(max(0.5 * (1.0 + dot(din, dout)), 0.0));
+    m = h / max(c, 0.25);
+}
+
+void draw_segment(uint s) {
+    GpuCamera cam = frame.camera;
+    uvec2 seg = segments[s];
+    uint i0 = seg.x;
+    bool root = (seg.y & FF_SEG_ROOT) != 0u;
+    bool tip = (seg.y & FF_SEG_TIP) != 0u;
+    vec4 P0 = points[i0], P1 = points[i0 + 1u];
+    vec3 d3 = P1.xyz - P0.xyz;
+    float len3 = length(d3);
+    if (!(len3 > 0.0)) return;
+    vec3 t = d3 / len3;
+
+    vec3 s0 = camera_project(cam, P0.xyz), s1 = camera_project(cam, P1.xyz);
+    if (s0.z <= NEAR || s1.z <= NEAR) return;  // segments crossing the camera plane are not drawn
+
+    // Neighbours (for mitred joints and smooth tangents).
+    vec3 sp = s0, sn = s1;
+    vec3 tan0 = t, tan1 = t;
+    if (!root) {
+        vec3 Pp = points[i0 - 1u].xyz;
+        sp = camera_project(cam, Pp);
+        vec3 dp = P0.xyz - Pp;
+        if (dot(dp, dp) > 0.0) tan0 = normalize(normalize(dp) + t);
+    }
+    if (!tip) {
+        vec3 Pn = points[i0 + 2u].xyz;
+        sn = camera_project(cam, Pn);
+        vec3 dn = Pn - P1.xyz;
+        if (dot(dn, dn) > 0.0) tan1 = normalize(t + normalize(dn));
+    }
+
+    float h0 = 0.5 * P0.w * camera_pixels_per_unit(cam, s0.z);
+    float h1 = 0.5 * P1.w * camera_pixels_per_unit(cam, s1.z);
+    vec2 a = screen_dir(s0.xy, s1.xy, vec2(1.0, 0.0));
+    vec2 perp = vec2(-a.y, a.x);
+    vec2 n0 = perp, n1 = perp;
+    float m0 = h0, m1 = h1;
+    if (!root && sp.z > NEAR) joint(screen_dir(sp.xy, s0.xy, a), a, h0, n0, m0);
+    if (!tip && sn.z > NEAR) joint(a, screen_dir(s1.xy, sn.xy, a), h1, n1, m1);
+    // End caps: the projected half-ellipse of the cylinder's end.
+    float cap0 = root ? h0 * abs(dot(t, normalize(P0.xyz - cam.eye.xyz))) : 0.0;
+    float cap1 = tip ? h1 * abs(dot(t, normalize(P1.xyz - cam.eye.xyz))) : 0.0;
+    Footprint f = segment_footprint(s0.xy, s1.xy, n0, m0, n1, m1, h0, h1, cap0, cap1);
+
+    vec2 lo = f.v[0], hi = f.v[0];
+    for (uint i = 1u; i < f.n; ++i) {
+        lo = min(lo, f.v[i]);
+        hi = max(hi, f.v[i]);
+    }
+    int x0 = max(int(floor(lo.x)), 0), x1 = min(int(floor(hi.x)), int(cam.size.x) - 1);
+    int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
+    if (x0 > x1 || y0 > y1) return;
+
+    uint mi = strand_material[seg.y & FF_SEG_STRAND_MASK];
+    GpuHairMaterial mat = materials[mi];
+    vec4 c0 = colors[i0], c1 = colors[i0 + 1u];
+    vec3 I0 = shade_hair(P0.xyz, tan0, c0.rgb, mat);
+    vec3 I1 = shade_hair(P1.xyz, tan1, c1.rgb, mat);
+
+    float slen = length(s1.xy - s0.xy);
+    float reach = max(max(m0, m1), max(cap0, cap1)) + 0.75;  // > half the pixel diagonal
+    uint produced = 0u, culled = 0u;
+    for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+            vec2 c = vec2(x, y) + 0.5;
+            vec2 rel = c - s0.xy;
+            float across = dot(rel, perp);
+            float along = dot(rel, a);
+            if (abs(across) > reach || along < -reach || along > slen + reach) continue;
+            float A = footprint_coverage(f, vec2(x, y));
+            if (A <= 0.0) continue;
+            // Screen parameter -> segment parameter (perspective-correct), then the distance
+            // along this pixel's primary ray.
+            float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
+            float tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
+            vec3 P = mix(P0.xyz, P1.xyz, tt);
+            float depth = length(P - cam.eye.xyz);
+            uint pix = uint(y) * cam.size.x + uint(x);
+            if (depth >= surface_depth[pix]) {
+                culled++;
+                continue;
+            }
+            float cov = A * mix(c0.a, c1.a, tt);
+            if (cov <= 0.0) continue;
+            vec3 I = mix(I0, I1, tt);
+            uint node = atomicAdd(stats[pc.stats_offset + FF_STAT_FRAGMENTS], 1u);
+            produced++;
+            if (node >= pc.capacity) {
+                atomicAdd(stats[pc.stats_offset + FF_STAT_POOL_OVERFLOW], 1u);
+                continue;
+            }
+            uint prev = atomicExchange(heads[pix], node);
+            nodes[node] = GpuFragment(depth, packHalf2x16(I.rg), packHalf2x16(vec2(I.b, cov)), prev);
+        }
+    }
+    if (culled > 0u) atomicAdd(stats[pc.stats_offset + FF_STAT_DEPTH_CULLED], culled);
+}
+
+void main() {
+    // Grid-stride loop: dispatches are capped at 65535 groups.
+    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
+        draw_segment(s);
+}

@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# Tests run with the Khronos validation layer on; any validation message fails the test
+# (engine/vk/context.cpp counts them, tests/support checks the count).
+set(FF_TEST_ENV
+  "FF_VALIDATION=1"
+  "FF_DATA_DIR=${CMAKE_SOURCE_DIR}/../shared/data"
+  "FF_BIN_DIR=${CMAKE_BINARY_DIR}"
+  "FF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+# CPU-only tests: file formats, generators, BVH building. No Vulkan device needed.
+file(GLOB FF_CPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpu/*.cpp)
+add_executable(test_cpu ${FF_CPU_TESTS})
+target_link_libraries(test_cpu PRIVATE ff_engine GTest::gtest_main)
+gtest_discover_tests(test_cpu PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# GPU tests: shader unit tests and rendered-image tests on lavapipe.
+file(GLOB FF_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
+add_executable(test_gpu ${FF_GPU_TESTS})
+target_include_directories(test_gpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_gpu PRIVATE ff_engine GTest::gtest)
+gtest_discover_tests(test_gpu PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# Command-line tests: bad input through the real binary (exit status, one error line, no file).
+file(GLOB FF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(FF_CLI_TESTS)
+  add_executable(test_cli ${FF_CLI_TESTS})
+  target_link_libraries(test_cli PRIVATE ff_engine GTest::gtest_main)
+  add_dependencies(test_cli filiform-render)
+  gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endif()
