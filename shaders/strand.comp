@@ -103,11 +103,8 @@ void draw_segment(uint s) {
     float cap1 = tip ? h1 * abs(dot(t, normalize(P1.xyz - cam.eye.xyz))) : 0.0;
     Footprint f = segment_footprint(s0.xy, s1.xy, n0, m0, n1, m1, h0, h1, cap0, cap1);
 
-    vec2 lo = f.v[0], hi = f.v[0];
-    for (uint i = 1u; i < f.n; ++i) {
-        lo = min(lo, f.v[i]);
-        hi = max(hi, f.v[i]);
-    }
+    vec2 lo, hi;
+    footprint_bounds(f, lo, hi);
     int x0 = max(int(floor(lo.x)), 0), x1 = min(int(floor(hi.x)), int(cam.size.x) - 1);
     int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
     if (x0 > x1 || y0 > y1) return;

@@ -1,17 +1,22 @@
 // Ray-box and ray-triangle tests shared by the CPU BVH (engine/accel/bvh.cpp) and, as a line-for-line
 // GLSL port, by the GPU traversal. Keep the arithmetic order (and the constants) identical on both sides:
 // the GPU unit tests compare against these functions. Every operation used maps to one GLSL builtin or
-// operator (min, max, abs, dot, cross, ?:, componentwise * and /).
+// operator (min, max, abs, dot, cross, ?:, comparisons, componentwise * and /).
 #pragma once
 
 #include <glm/glm.hpp>
 
 namespace ff {
 
-// Direction components smaller than this are replaced by +-this before inverting. With an exact 1 / 0 the
-// slab test computes 0 * inf = NaN for an origin on a slab plane; with a finite 1e20 every product is
-// finite or +-inf, never NaN. Directions this small along an axis are parallel for any practical purpose.
+// Direction components smaller than this are replaced by +-this before inverting, so 1 / dir is finite.
+// Such axes count as parallel (see kRayParallelInv): the ray moves less than 1e-19 per unit of t along them.
 inline constexpr float kRayTinyDir = 1e-20f;
+// |inv_dir| at or above this marks an axis the ray is parallel to. The slab test then only asks whether the
+// origin lies within the slab: the plain formula would give 0 * inf = NaN, or with the finite substitute a
+// wrong exit at t ~ 0 for origins on (or within 1e-19 of) a face.
+inline constexpr float kRayParallelInv = 1e19f;
+// "Unbounded" slab distance for parallel axes; finite so that scaling it by kBoxExitScale stays finite.
+inline constexpr float kRaySlabFar = 3.0e38f;
 
 // Scale applied to a box's exit distance: 1 + 2 * gamma(3) (Ize, "Robust BVH Ray Traversal", 2013), which
 // bounds the rounding of the slab computation, so that a triangle touching its box's boundary is never
@@ -22,7 +27,7 @@ inline constexpr float kBoxExitScale = 1.0000004f;
 // this are treated as parallel to the ray. Far below any real triangle, but keeps 1 / det finite.
 inline constexpr float kTriangleMinDet = 1e-20f;
 
-// 1 / dir per component, with the tiny-component guard above. Compute once per ray.
+// 1 / dir per component, with the tiny-component substitute above. Compute once per ray.
 inline glm::vec3 ray_inverse_direction(glm::vec3 dir) {
     glm::vec3 d;
     d.x = glm::abs(dir.x) < kRayTinyDir ? (dir.x < 0.0f ? -kRayTinyDir : kRayTinyDir) : dir.x;
@@ -31,17 +36,32 @@ inline glm::vec3 ray_inverse_direction(glm::vec3 dir) {
     return 1.0f / d;
 }
 
+// The t interval in which the ray lies within one axis' slab [lo, hi] (GLSL: out float t_near, t_far).
+// Empty (t_near > t_far) when parallel and outside; inverted slabs (lo > hi) are empty when parallel.
+inline void ray_slab(float origin, float inv_dir, float lo, float hi, float& t_near, float& t_far) {
+    if (glm::abs(inv_dir) >= kRayParallelInv) {
+        const bool inside = origin >= lo && origin <= hi;
+        t_near = inside ? -kRaySlabFar : kRaySlabFar;
+        t_far = inside ? kRaySlabFar : -kRaySlabFar;
+    } else {
+        const float t0 = (lo - origin) * inv_dir;
+        const float t1 = (hi - origin) * inv_dir;
+        t_near = glm::min(t0, t1);
+        t_far = glm::max(t0, t1);
+    }
+}
+
 // Slab test of the ray origin + t * dir against [lo, hi], t restricted to [tmin, tmax]. Returns whether
 // the intervals overlap and writes the entry distance (>= tmin) to t_enter; t_enter is written even on a
-// miss (GLSL: out float). An inverted box (lo > hi on an axis) is NOT reliably a miss with this test.
+// miss (GLSL: out float). An inverted box (lo > hi) is NOT reliably a miss with this test.
 inline bool intersect_ray_box(glm::vec3 origin, glm::vec3 inv_dir, glm::vec3 lo, glm::vec3 hi, float tmin,
                               float tmax, float& t_enter) {
-    glm::vec3 t0 = (lo - origin) * inv_dir;
-    glm::vec3 t1 = (hi - origin) * inv_dir;
-    glm::vec3 t_near = glm::min(t0, t1);
-    glm::vec3 t_far = glm::max(t0, t1);
-    float enter = glm::max(glm::max(t_near.x, t_near.y), glm::max(t_near.z, tmin));
-    float exit = glm::min(glm::min(t_far.x, t_far.y), t_far.z) * kBoxExitScale;
+    float nx, fx, ny, fy, nz, fz;
+    ray_slab(origin.x, inv_dir.x, lo.x, hi.x, nx, fx);
+    ray_slab(origin.y, inv_dir.y, lo.y, hi.y, ny, fy);
+    ray_slab(origin.z, inv_dir.z, lo.z, hi.z, nz, fz);
+    float enter = glm::max(glm::max(nx, ny), glm::max(nz, tmin));
+    float exit = glm::min(glm::min(fx, fy), fz) * kBoxExitScale;
     exit = glm::min(exit, tmax);
     t_enter = enter;
     return enter <= exit;

@@ -1,95 +1,113 @@
 // Exact fraction of a pixel square covered by a strand segment's screen footprint.
 //
-// A segment's footprint is a convex polygon in pixel coordinates: the ribbon between its two joint
-// edges (mitred at interior joints, so consecutive segments of a strand share an edge exactly and
-// tile without gaps or overlap), plus, at the strand's root and tip, the projected half-ellipse of
-// the cylinder's end (semi-axes: half width across, half width * |cos(angle to the view ray)| along),
-// so that a strand seen end-on covers its disc. The coverage A of pixel (x, y) is the area of the
-// footprint clipped to [x, x+1] x [y, y+1]: no minimum width, exact for any width.
+// A segment's footprint is the quadrilateral between its two joint edges (mitred at interior joints,
+// so that consecutive segments of a strand share an edge exactly and tile without gaps or overlap),
+// plus, at the strand's root and tip, the projected half-ellipse of the cylinder's end (semi-axes:
+// half width across, half width * |cos(angle to the view ray)| along), so that a strand seen end-on
+// covers its disc. The coverage A of pixel (x, y) is the area of the footprint inside
+// [x, x+1] x [y, y+1]: no minimum width, exact for any width.
+//
+// The area is computed by Green's theorem rather than by clipping: for the unit square,
+//   area(P n S) = sum over the edges of P of  integral of clamp(x, 0, 1) dy  over the edge's part
+//                 with 0 <= y <= 1,
+// which needs no per-lane arrays (clipping does, and lavapipe runs those through memory).
 #ifndef FF_COVERAGE_GLSL
 #define FF_COVERAGE_GLSL
 
-#define FF_FOOTPRINT_MAX 10
-#define FF_CLIP_MAX 16
+// Antiderivative of clamp(u, 0, 1).
+float clamp_integral(float u) { return u <= 0.0 ? 0.0 : (u >= 1.0 ? u - 0.5 : 0.5 * u * u); }
 
+// Signed integral of clamp(x, 0, 1) dy along the edge a -> b, restricted to 0 <= y <= 1.
+// a and b are relative to the pixel's lower corner.
+float edge_integral(vec2 a, vec2 b) {
+    float dy = b.y - a.y;
+    if (dy == 0.0) return 0.0;
+    float ylo = clamp(min(a.y, b.y), 0.0, 1.0);
+    float yhi = clamp(max(a.y, b.y), 0.0, 1.0);
+    if (yhi <= ylo) return 0.0;
+    float slope = (b.x - a.x) / dy;
+    float xl = a.x + (ylo - a.y) * slope;
+    float xh = a.x + (yhi - a.y) * slope;
+    float dx = xh - xl;
+    float mean = abs(dx) > 1e-6 ? (clamp_integral(xh) - clamp_integral(xl)) / dx : clamp(0.5 * (xl + xh), 0.0, 1.0);
+    float v = (yhi - ylo) * mean;
+    return dy > 0.0 ? v : -v;
+}
+
+// A segment's footprint: quad q0..q3 (in order around it) and up to two caps, each a 5-gon whose
+// first and last vertices are the ends of the quad edge it stands on.
 struct Footprint {
-    vec2 v[FF_FOOTPRINT_MAX];
-    uint n;
+    vec2 q0, q1, q2, q3;
+    bool cap0, cap1;
+    vec2 c0[3];  // root cap arc (from q3 to q0)
+    vec2 c1[3];  // tip cap arc (from q1 to q2)
 };
 
 // Radius factor that gives the 5-point half-polygon (at 0, 45, 90, 135, 180 degrees) the area of
-// the half-disc it stands for: sin(45)(rho + rho^2) = pi / 2.
+// the half-ellipse it stands for: sin(45)(rho + rho^2) = pi / 2.
 #define FF_CAP_RHO 1.0720950
 
-void footprint_cap(inout Footprint f, vec2 centre, vec2 across, vec2 along, float half_across, float half_along) {
+void cap_arc(vec2 centre, vec2 across, vec2 along, float half_across, float half_along, out vec2 arc[3]) {
     // From +across through +along to -across.
     const float c45 = 0.70710678;
-    f.v[f.n++] = centre + FF_CAP_RHO * (half_across * c45 * across + half_along * c45 * along);
-    f.v[f.n++] = centre + FF_CAP_RHO * (half_along * along);
-    f.v[f.n++] = centre + FF_CAP_RHO * (-half_across * c45 * across + half_along * c45 * along);
-}
-
-// Clips polygon (in, n) against the half-plane sign * (p[axis] - bound) <= 0.
-uint clip_axis(inout vec2 poly[FF_CLIP_MAX], uint n, int axis, float bound, float sign_) {
-    vec2 outp[FF_CLIP_MAX];
-    uint m = 0u;
-    if (n == 0u) return 0u;
-    vec2 prev = poly[n - 1u];
-    float dp = sign_ * (prev[axis] - bound);
-    for (uint i = 0u; i < n; ++i) {
-        vec2 cur = poly[i];
-        float dc = sign_ * (cur[axis] - bound);
-        if (dc <= 0.0) {
-            if (dp > 0.0 && m < FF_CLIP_MAX) outp[m++] = mix(prev, cur, dp / (dp - dc));
-            if (m < FF_CLIP_MAX) outp[m++] = cur;
-        } else if (dp <= 0.0 && m < FF_CLIP_MAX) {
-            outp[m++] = mix(prev, cur, dp / (dp - dc));
-        }
-        prev = cur;
-        dp = dc;
-    }
-    for (uint i = 0u; i < m; ++i) poly[i] = outp[i];
-    return m;
-}
-
-// Area of footprint f inside the unit square with lower corner `pixel`. Coordinates are taken
-// relative to the pixel to keep float precision for sub-pixel widths.
-float footprint_coverage(Footprint f, vec2 pixel) {
-    vec2 poly[FF_CLIP_MAX];
-    for (uint i = 0u; i < f.n; ++i) poly[i] = f.v[i] - pixel;
-    uint n = f.n;
-    n = clip_axis(poly, n, 0, 0.0, -1.0);
-    n = clip_axis(poly, n, 0, 1.0, 1.0);
-    n = clip_axis(poly, n, 1, 0.0, -1.0);
-    n = clip_axis(poly, n, 1, 1.0, 1.0);
-    float a = 0.0;
-    for (uint i = 0u; i < n; ++i) {
-        vec2 p = poly[i];
-        vec2 q = poly[(i + 1u) % n];
-        a += p.x * q.y - q.x * p.y;
-    }
-    return min(abs(0.5 * a), 1.0);
+    arc[0] = centre + FF_CAP_RHO * (half_across * c45 * across + half_along * c45 * along);
+    arc[1] = centre + FF_CAP_RHO * (half_along * along);
+    arc[2] = centre + FF_CAP_RHO * (-half_across * c45 * across + half_along * c45 * along);
 }
 
 // Builds the footprint of a segment from screen points s0 -> s1 with half widths h0, h1 (pixels).
 // n0, n1: unit normals of the joint edges at each end (perpendicular to the segment at a root or
-// tip, the mitre direction at an interior joint); m0, m1: half lengths of the joint edges.
-// cap0 / cap1: half-along extent of the root / tip cap in pixels (0: no cap).
+// tip, the mitre direction at an interior joint), on the segment's left; m0, m1: half lengths of
+// the joint edges. cap0 / cap1: half-along extent of the root / tip cap in pixels (0: no cap).
 Footprint segment_footprint(vec2 s0, vec2 s1, vec2 n0, float m0, vec2 n1, float m1, float h0, float h1,
                             float cap0, float cap1) {
     Footprint f;
-    f.n = 0u;
     vec2 d = s1 - s0;
     float len = length(d);
     vec2 a = len > 1e-6 ? d / len : vec2(1.0, 0.0);
     vec2 perp = vec2(-a.y, a.x);
-    f.v[f.n++] = s0 + n0 * m0;
-    f.v[f.n++] = s1 + n1 * m1;
-    if (cap1 > 0.0) footprint_cap(f, s1, perp, a, h1, cap1);
-    f.v[f.n++] = s1 - n1 * m1;
-    f.v[f.n++] = s0 - n0 * m0;
-    if (cap0 > 0.0) footprint_cap(f, s0, -perp, -a, h0, cap0);
+    f.q0 = s0 + n0 * m0;
+    f.q1 = s1 + n1 * m1;
+    f.q2 = s1 - n1 * m1;
+    f.q3 = s0 - n0 * m0;
+    f.cap0 = cap0 > 0.0;
+    f.cap1 = cap1 > 0.0;
+    cap_arc(s1, perp, a, h1, cap1, f.c1);
+    cap_arc(s0, -perp, -a, h0, cap0, f.c0);
     return f;
+}
+
+// Area of footprint f inside the unit square with lower corner `pixel`.
+float footprint_coverage(Footprint f, vec2 pixel) {
+    vec2 q0 = f.q0 - pixel, q1 = f.q1 - pixel, q2 = f.q2 - pixel, q3 = f.q3 - pixel;
+    float a = edge_integral(q0, q1) + edge_integral(q1, q2) + edge_integral(q2, q3) + edge_integral(q3, q0);
+    float area = abs(a);
+    // Each cap is a polygon of its own, closed along the quad edge it shares (disjoint interiors).
+    if (f.cap1) {
+        vec2 p0 = f.c1[0] - pixel, p1 = f.c1[1] - pixel, p2 = f.c1[2] - pixel;
+        area += abs(edge_integral(q1, p0) + edge_integral(p0, p1) + edge_integral(p1, p2) + edge_integral(p2, q2) +
+                    edge_integral(q2, q1));
+    }
+    if (f.cap0) {
+        vec2 p0 = f.c0[0] - pixel, p1 = f.c0[1] - pixel, p2 = f.c0[2] - pixel;
+        area += abs(edge_integral(q3, p0) + edge_integral(p0, p1) + edge_integral(p1, p2) + edge_integral(p2, q0) +
+                    edge_integral(q0, q3));
+    }
+    return min(area, 1.0);
+}
+
+// Bounding box of the footprint (pixel coordinates).
+void footprint_bounds(Footprint f, out vec2 lo, out vec2 hi) {
+    lo = min(min(f.q0, f.q1), min(f.q2, f.q3));
+    hi = max(max(f.q0, f.q1), max(f.q2, f.q3));
+    if (f.cap0) {
+        lo = min(lo, min(min(f.c0[0], f.c0[1]), f.c0[2]));
+        hi = max(hi, max(max(f.c0[0], f.c0[1]), f.c0[2]));
+    }
+    if (f.cap1) {
+        lo = min(lo, min(min(f.c1[0], f.c1[1]), f.c1[2]));
+        hi = max(hi, max(max(f.c1[0], f.c1[1]), f.c1[2]));
+    }
 }
 
 #endif

@@ -181,12 +181,17 @@ TEST(Intersect, BoxSlabs) {
     EXPECT_FALSE(intersect_ray_box({-5, 0, 0}, ray_inverse_direction(dir), lo, hi, 0.0f, 3.9f, enter));
     EXPECT_FALSE(intersect_ray_box({-5, 2, 0}, ray_inverse_direction(dir), lo, hi, 0.0f, 100.0f, enter));
     EXPECT_FALSE(intersect_ray_box({5, 0, 0}, ray_inverse_direction(dir), lo, hi, 0.0f, 100.0f, enter));
-    // Origin exactly on a slab plane of a flat box, direction parallel to it: no NaN, a defined answer.
+    // Parallel axes: origins on a face (either one) or inside a flat box's plane count as inside, no NaN.
     const glm::vec3 inv = ray_inverse_direction(dir);
     EXPECT_TRUE(std::isfinite(inv.y) && std::isfinite(inv.z));
     EXPECT_TRUE(intersect_ray_box({-5, 1, 0}, inv, lo, hi, 0.0f, 100.0f, enter));
+    EXPECT_FLOAT_EQ(enter, 4.0f);
+    EXPECT_TRUE(intersect_ray_box({-5, -1, 0}, inv, lo, hi, 0.0f, 100.0f, enter));
     EXPECT_TRUE(intersect_ray_box({-5, 0, 0}, inv, glm::vec3(-1, 0, -1), glm::vec3(1, 0, 1), 0.0f, 100.0f, enter));
-    EXPECT_FALSE(std::isnan(enter));
+    EXPECT_FLOAT_EQ(enter, 4.0f);
+    EXPECT_FALSE(intersect_ray_box({-5, 1.0000001f, 0}, inv, lo, hi, 0.0f, 100.0f, enter));
+    // Inverted boxes are rejected on parallel axes only; the empty BVH is recognized by its root instead.
+    EXPECT_FALSE(intersect_ray_box({-5, 0, 0}, inv, glm::vec3(1e30f), glm::vec3(-1e30f), 0.0f, 1e30f, enter));
 }
 
 TEST(Bvh, EmptyInput) {
