@@ -22,7 +22,7 @@ static const char* usage =
     "  --shadow-res N           shadow-buffer resolution (default 2048)\n"
     "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
     "  --spp N                  surface samples per pixel per axis (default 1)\n"
-    "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 64, at most 256)\n"
+    "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32, at most 128)\n"
     "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
     "  --hair-shadows on|off    hair in the composite shadow buffers (default on)\n"
     "  --no-hair                render the hairless scene only\n"

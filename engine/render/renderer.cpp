@@ -27,8 +27,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
                     std::to_string(FF_MAX_LIGHTS) + " are supported");
     if (settings.pcf < 1 || settings.pcf > 15) return fail("pcf: kernel size must be in 1..15");
     if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
-    if (settings.max_per_pixel < 1 || settings.max_per_pixel > 256)
-        return fail("max-per-pixel: must be in 1..256");
+    if (settings.max_per_pixel < 1 || settings.max_per_pixel > 128)
+        return fail("max-per-pixel: must be in 1..128");
 
     bool rq = false;
     switch (settings.surfaces) {
@@ -49,7 +49,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->surface_ = std::move(surface);
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
     r->strands_ = std::move(strands);
-    FF_TRY(resolve, ResolvePass::create(ctx));
+    FF_TRY(resolve, ResolvePass::create(ctx, settings.max_per_pixel));
     r->resolve_ = std::move(resolve);
     FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
     r->timer_ = std::move(timer);
@@ -86,8 +86,7 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
             strands_.record_band(cmd, frame_, GpuScene{}, shadow_.composite, surface_depth_, y0, y1, b);
         timer_.end(cmd);
         timer_.begin(cmd, "resolve");
-        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1,
-                             settings_.max_per_pixel, b);
+        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1, b);
         timer_.end(cmd);
     }
 }

@@ -15,7 +15,7 @@ struct RenderSettings {
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
-    uint32_t max_per_pixel = 64;     // fragments sorted exactly per pixel; farther ones are merged
+    uint32_t max_per_pixel = 32;     // fragments sorted exactly per pixel (1..128); farther ones are merged
     uint64_t fragment_budget = 256ull << 20;  // bytes for the fragment node pool (capped by the device)
     // Shadow biases, in shadow texels (README "Shadows"): meshes move the lookup point along the
     // normal and subtract a depth bias; strands subtract a depth bias only.

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 #include <system_error>
@@ -440,8 +439,12 @@ Result<std::vector<Mesh>> load_gltf(const std::filesystem::path& path) {
 
     std::ifstream in(path, std::ios::binary);
     if (!in) return fail(file + ": file: cannot open for reading");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return fail(file + ": file: read error");
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (size < 0) return fail(file + ": file: cannot determine size");
+    std::vector<unsigned char> bytes(static_cast<size_t>(size));
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return fail(file + ": file: read error");
     if (bytes.empty()) return fail(file + ": file: empty");
     if (bytes.size() > std::numeric_limits<unsigned int>::max()) return fail(file + ": file: larger than 4 GiB");
 

@@ -255,7 +255,7 @@ static void make_layouts(Context& ctx, const std::vector<VkDescriptorType>& type
 }
 
 Result<Pipeline> Pipeline::compute(Context& ctx, const std::string& shader, std::vector<VkDescriptorType> bindings,
-                                   uint32_t push_constant_bytes) {
+                                   uint32_t push_constant_bytes, std::vector<uint32_t> spec) {
     FF_TRY(code, load_spirv(shader));
     Pipeline p;
     p.ctx_ = &ctx;
@@ -265,8 +265,11 @@ Result<Pipeline> Pipeline::compute(Context& ctx, const std::string& shader, std:
     make_layouts(ctx, p.types_, p.stages_, push_constant_bytes, &p.set_layout_, &p.layout);
     VkShaderModule module = make_module(ctx, code);
     VkComputePipelineCreateInfo cpci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    std::vector<VkSpecializationMapEntry> entries(spec.size());
+    for (uint32_t i = 0; i < spec.size(); ++i) entries[i] = {i, i * 4, 4};
+    VkSpecializationInfo si{uint32_t(entries.size()), entries.data(), spec.size() * 4, spec.data()};
     cpci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module,
-                  "main", nullptr};
+                  "main", spec.empty() ? nullptr : &si};
     cpci.layout = p.layout;
     VkResult r = vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &cpci, nullptr, &p.handle);
     vkDestroyShaderModule(ctx.device, module, nullptr);

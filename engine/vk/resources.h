@@ -87,8 +87,9 @@ public:
     ~Pipeline() { reset(); }
     void reset();
 
+    // spec: values of specialization constants 0, 1, 2, ... (32-bit each).
     static Result<Pipeline> compute(Context& ctx, const std::string& shader, std::vector<VkDescriptorType> bindings,
-                                    uint32_t push_constant_bytes = 0);
+                                    uint32_t push_constant_bytes = 0, std::vector<uint32_t> spec = {});
     // A depth-only graphics pipeline with no vertex input (the vertex shader fetches from buffers).
     static Result<Pipeline> depth_only(Context& ctx, const std::string& vert, const std::string& frag,
                                        std::vector<VkDescriptorType> bindings, uint32_t push_constant_bytes,

@@ -331,7 +331,8 @@ TEST(Bvh, SahSeparatesClustersAndStaysCompact) {
     ASSERT_EQ(bvh_count(bvh.nodes[0]), 0u);
     const float lhi = bvh.nodes[left].hi.x, rlo = bvh.nodes[left + 1].lo.x;
     const float llo = bvh.nodes[left].lo.x, rhi = bvh.nodes[left + 1].hi.x;
-    EXPECT_TRUE((lhi < 50.0f && rlo > 50.0f) || (rhi < 50.0f && llo > 50.0f)) << "root split does not separate clusters";
+    EXPECT_TRUE((lhi < 50.0f && rlo > 50.0f) || (rhi < 50.0f && llo > 50.0f))
+        << "root split does not separate clusters";
 
     // Uniform small triangles: leaves are well filled, the tree is not degenerate, and the SAH cost
     // is far below a single leaf's (n triangle tests).

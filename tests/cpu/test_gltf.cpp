@@ -144,9 +144,10 @@ TEST(GltfReal, TeapotEmbeddedBuffer) {
     EXPECT_LT((*meshes)[0].positions.size(), (*meshes)[0].indices.size());
 }
 
-// One triangle (0,0,0) (1,0,0) (0,1,0) in a 36-byte external buffer, facing +Z; `nodes` and `extra`
-// are spliced into the JSON.
-std::string triangle_gltf(const std::string& nodes, const std::string& scenes = R"("scene": 0, "scenes": [{"nodes": [0]}],)",
+// One triangle (0,0,0) (1,0,0) (0,1,0) in a 36-byte external buffer, facing +Z; `nodes`, `scenes` and
+// `primitive_extra` are spliced into the JSON.
+const char* const kOneScene = R"("scene": 0, "scenes": [{"nodes": [0]}],)";
+std::string triangle_gltf(const std::string& nodes, const std::string& scenes = kOneScene,
                           const std::string& primitive_extra = "") {
     return R"({"asset": {"version": "2.0"}, )" + scenes + R"(
       "nodes": )" + nodes + R"(,
@@ -204,8 +205,8 @@ TEST(GltfSynthetic, MirroredNodeKeepsOutwardWinding) {
 TEST(GltfSynthetic, NoSceneUsesRootNodes) {
     TempDir dir;
     dir.write("tri.bin", bytes_of(kTriangle));
-    auto p = dir.write("t.gltf", triangle_gltf(R"([{"translation": [0, 7, 0], "children": [1]}, {"mesh": 0}, {"mesh": 0}])",
-                                               ""));
+    auto p = dir.write("t.gltf", triangle_gltf(R"([{"translation": [0, 7, 0], "children": [1]},
+                                                    {"mesh": 0}, {"mesh": 0}])", ""));
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
     ASSERT_EQ(meshes->size(), 2u);  // node 1 under the translated root, node 2 a root of its own
@@ -234,7 +235,8 @@ TEST(GltfSynthetic, InterleavedStripFanAndLines) {
           {"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 4, "type": "VEC3"},
           {"bufferView": 1, "componentType": 5121, "count": 4, "type": "SCALAR"},
           {"bufferView": 1, "byteOffset": 4, "componentType": 5121, "count": 4, "type": "SCALAR"}],
-      "bufferViews": [{"buffer": 0, "byteLength": 96, "byteStride": 24}, {"buffer": 0, "byteOffset": 96, "byteLength": 8}],
+      "bufferViews": [{"buffer": 0, "byteLength": 96, "byteStride": 24},
+                      {"buffer": 0, "byteOffset": 96, "byteLength": 8}],
       "buffers": [{"uri": "q.bin", "byteLength": 104}]})");
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
