@@ -634,8 +634,8 @@ Result<SceneParse> load_scene_file(const std::filesystem::path& path) {
 
 Scene default_scene() {
     Scene s;
-    s.camera.eye = {0.0f, 1.55f, 1.6f};
-    s.camera.target = {0.0f, 1.35f, 0.0f};
+    s.camera.eye = {0.0f, 1.75f, 2.9f};
+    s.camera.target = {0.0f, 1.2f, 0.0f};
     s.camera.up = {0.0f, 1.0f, 0.0f};
     s.camera.fov_y_deg = 35.0f;
     s.camera.width = 640;
@@ -652,7 +652,7 @@ Scene default_scene() {
     key.direction = glm::normalize(head_center - key.position);
     key.cone_deg = 25.0f;
     key.color = glm::vec3(1.0f, 0.97f, 0.92f);  // slightly warm key against a cool fill
-    key.intensity = 3.0f;
+    key.intensity = 1.8f;
     s.lights.push_back(key);
 
     LightDesc fill;
@@ -664,7 +664,7 @@ Scene default_scene() {
 
     MeshDesc ground;
     ground.kind = ShapeKind::plane;
-    ground.plane_size = {6.0f, 6.0f};
+    ground.plane_size = {24.0f, 24.0f};
     ground.color = glm::vec3(0.5f, 0.48f, 0.45f);
     s.meshes.push_back(ground);
 
@@ -682,14 +682,15 @@ Scene default_scene() {
     hair.scalp.count = 20000;
     hair.scalp.segments = 24;
     hair.scalp.length = 0.55f;
-    hair.scalp.wave = 0.01f;
-    hair.scalp.fall = 0.7f;
+    hair.scalp.wave = 0.004f;
+    hair.scalp.curl_period = 0.25f;
+    hair.scalp.fall = 0.95f;
     hair.scalp.sphere_center = head_center;
     hair.scalp.sphere_radius = head_radius;
-    hair.scalp.coverage_deg = 90.0f;  // the crown down to the equator; long, falling hair covers the sides
+    hair.scalp.coverage_deg = 100.0f;  // the crown down to the equator; long, falling hair covers the sides
     hair.thickness = 0.0008f;
-    hair.diffuse = glm::vec3(0.25f, 0.15f, 0.08f);
-    hair.specular = glm::vec3(0.35f, 0.3f, 0.25f);
+    hair.diffuse = glm::vec3(0.16f, 0.09f, 0.045f);
+    hair.specular = glm::vec3(0.22f, 0.19f, 0.16f);
     hair.shininess = 60.0f;
     hair.shift_deg = 4.0f;
     hair.ambient = glm::vec3(0.03f);
