@@ -1,4 +1,5 @@
 // filiform-render: renders a scene file (or the built-in default scene) headless to PNG or EXR.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -26,7 +27,7 @@ static const char* usage =
     "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
     "  --hair-shadows on|off    hair in the composite shadow buffers (default on)\n"
     "  --no-hair                render the hairless scene only\n"
-    "  --frames N               render N frames (timings are those of the last; for benchmarks)\n"
+    "  --frames N               render N frames; N > 1 reports per-pass medians of frames 2..N\n"
     "  --stats FILE             write per-pass GPU milliseconds and counts as JSON\n"
     "  --validation             enable the Khronos validation layer (also FF_VALIDATION=1)\n"
     "  -q, --quiet              print errors only\n";
@@ -72,6 +73,31 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
         return fail(path + ": cannot rename the temporary file into place");
     }
     return {};
+}
+
+static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    size_t n = v.size();
+    return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// Per-pass medians over runs (counts are those of the last run; they do not change between frames).
+static FrameStats median_stats(const std::vector<FrameStats>& runs) {
+    FrameStats m = runs.back();
+    for (size_t p = 0; p < m.passes.size(); ++p) {
+        std::vector<double> v;
+        for (auto& r : runs)
+            if (p < r.passes.size()) v.push_back(r.passes[p].second);
+        m.passes[p].second = median(v);
+    }
+    std::vector<double> gpu, wall;
+    for (auto& r : runs) {
+        gpu.push_back(r.gpu_ms);
+        wall.push_back(r.wall_ms);
+    }
+    m.gpu_ms = median(gpu);
+    m.wall_ms = median(wall);
+    return m;
 }
 
 int main(int argc, char** argv) {
@@ -184,14 +210,19 @@ int main(int argc, char** argv) {
         std::to_string(geometry->strands.segment_count()) + " segments; " + std::to_string(scene.camera.width) + "x" +
         std::to_string(scene.camera.height));
 
+    // With several frames the first is a warm-up (lavapipe compiles shaders on first use) and the
+    // reported times are the per-pass medians of the others.
     FrameStats stats;
+    std::vector<FrameStats> runs;
     Result<FrameImage> image = fail("no frame rendered");
     for (uint32_t i = 0; i < frames; ++i) {
-        if (frames > 1 && isatty(2) && !quiet) std::fprintf(stderr, "\rframe %u/%u", i + 1, frames);
+        if (frames > 1 && !quiet) std::fprintf(stderr, isatty(2) ? "\rframe %u/%u" : "frame %u/%u\n", i + 1, frames);
         image = (*renderer)->render(&stats);
         if (!image) return error(image.error());
+        if (i > 0 || frames == 1) runs.push_back(stats);
     }
     if (frames > 1 && isatty(2) && !quiet) std::fprintf(stderr, "\n");
+    stats = median_stats(runs);
     if ((*ctx)->validation_messages() > 0)
         std::fprintf(stderr, "filiform-render: %u validation message(s)\n", (*ctx)->validation_messages());
 

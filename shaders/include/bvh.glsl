@@ -5,7 +5,7 @@
 
 #include "intersect.glsl"
 
-#define FF_BVH_STACK 48
+#define FF_BVH_STACK 64  // engine/accel/bvh.cpp bounds leaf depth by 61 (kBvhMaxDepth)
 
 struct Hit {
     float t;     // < 0: miss
@@ -23,7 +23,9 @@ Hit bvh_trace(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     uint sp = 0u;
     uint node = 0u;
     float best = tmax;
-    // An empty scene has a root leaf with count 0: the loop below finds nothing.
+    // An empty scene is a root with count 0 and left_or_first 0 (a real interior node never has
+    // children at index 0): a miss.
+    if (floatBitsToUint(bvh_nodes[0].hi.w) == 0u && floatBitsToUint(bvh_nodes[0].lo.w) == 0u) return hit;
     if (intersect_box(o, inv_d, bvh_nodes[0].lo.xyz, bvh_nodes[0].hi.xyz, tmin, best) > best) return hit;
     while (true) {
         GpuBvhNode n = bvh_nodes[node];
