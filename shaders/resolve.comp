@@ -26,7 +26,7 @@ layout(set = 0, binding = 7, std430) buffer Stats { uint stats[]; };
 layout(push_constant) uniform Push {
     uint band_y0;
     uint band_y1;
-    uint unused;
+    uint capacity;  // node pool size: a list longer than that is corrupt, stop walking it
     uint stats_offset;
 } pc;
 
@@ -49,6 +49,7 @@ void main() {
     vec3 tail_c = vec3(0.0);  // sum of A * I over the tail
     float tail_w = 0.0;       // sum of A over the tail
     for (uint node = heads[pix]; node != FF_NIL; node = nodes[node].next) {
+        if (node >= pc.capacity || total >= pc.capacity) break;
         GpuFragment f = nodes[node];
         total++;
         float d = f.depth;

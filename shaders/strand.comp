@@ -7,6 +7,7 @@
 // Only rows in [band_y0, band_y1) are stored: a frame whose fragments exceed the node pool is
 // rendered in bands (engine/render/strand_pass.cpp).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_ballot : require
 #include "ff_shared.h"
 #include "frame.glsl"
 #include "camera.glsl"
@@ -117,36 +118,47 @@ void draw_segment(uint s) {
 
     float slen = length(s1.xy - s0.xy);
     float reach = max(max(m0, m1), max(cap0, cap1)) + 0.75;  // > half the pixel diagonal
-    uint produced = 0u, culled = 0u;
+    uint culled = 0u;
     for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
             vec2 c = vec2(x, y) + 0.5;
             vec2 rel = c - s0.xy;
             float across = dot(rel, perp);
             float along = dot(rel, a);
-            if (abs(across) > reach || along < -reach || along > slen + reach) continue;
-            float A = footprint_coverage(f, vec2(x, y));
-            if (A <= 0.0) continue;
-            // Screen parameter -> segment parameter (perspective-correct), then the distance
-            // along this pixel's primary ray.
-            float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
-            float tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
-            vec3 P = mix(P0.xyz, P1.xyz, tt);
-            float depth = length(P - cam.eye.xyz);
+            bool emit = false;
+            float depth = 0.0, cov = 0.0, tt = 0.0;
             uint pix = uint(y) * cam.size.x + uint(x);
-            if (depth >= surface_depth[pix]) {
-                culled++;
-                continue;
+            if (abs(across) <= reach && along >= -reach && along <= slen + reach) {
+                float A = footprint_coverage(f, vec2(x, y));
+                if (A > 0.0) {
+                    // Screen parameter -> segment parameter (perspective-correct), then the
+                    // distance along this pixel's primary ray.
+                    float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
+                    tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
+                    depth = length(mix(P0.xyz, P1.xyz, tt) - cam.eye.xyz);
+                    if (depth >= surface_depth[pix]) {
+                        culled++;
+                    } else {
+                        cov = A * mix(c0.a, c1.a, tt);
+                        emit = cov > 0.0;
+                    }
+                }
             }
-            float cov = A * mix(c0.a, c1.a, tt);
-            if (cov <= 0.0) continue;
-            vec3 I = mix(I0, I1, tt);
-            uint node = atomicAdd(stats[pc.stats_offset + FF_STAT_FRAGMENTS], 1u);
-            produced++;
+            // Nodes are allocated for the whole subgroup at once: one atomic per subgroup and
+            // iteration instead of one per fragment (a single shared counter does not scale).
+            uvec4 ballot = subgroupBallot(emit);
+            uint n = subgroupBallotBitCount(ballot);
+            if (n == 0u) continue;
+            uint base = 0u;
+            if (subgroupElect()) base = atomicAdd(stats[pc.stats_offset + FF_STAT_FRAGMENTS], n);
+            base = subgroupBroadcastFirst(base);
+            if (!emit) continue;
+            uint node = base + subgroupBallotExclusiveBitCount(ballot);
             if (node >= pc.capacity) {
                 atomicAdd(stats[pc.stats_offset + FF_STAT_POOL_OVERFLOW], 1u);
                 continue;
             }
+            vec3 I = mix(I0, I1, tt);
             uint prev = atomicExchange(heads[pix], node);
             nodes[node] = GpuFragment(depth, packHalf2x16(I.rg), packHalf2x16(vec2(I.b, cov)), prev);
         }

@@ -18,7 +18,7 @@ void ResolvePass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, cons
                               const vk::Buffer& out_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot) {
     pipeline_.bind(cmd, {{&frame}, {&surface_color}, {&surface_depth}, {&strands.heads}, {&strands.nodes}, {&out_color},
                          {&out_depth}, {&strands.stats}});
-    uint32_t push[4] = {y0, y1, 0, stats_slot * FF_STAT_COUNT};
+    uint32_t push[4] = {y0, y1, strands.capacity, stats_slot * FF_STAT_COUNT};
     pipeline_.push(cmd, push, sizeof(push));
     vkCmdDispatch(cmd, (strands.width + FF_TILE_X - 1) / FF_TILE_X, (y1 - y0 + FF_TILE_Y - 1) / FF_TILE_Y, 1);
     vk::barrier(cmd);  // the next band reuses the node pool; readback follows the last band
