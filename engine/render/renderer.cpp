@@ -8,8 +8,28 @@
 
 namespace ff {
 
+Result<bool> Renderer::use_ray_query(const vk::Context& ctx, const RenderSettings& settings) {
+    switch (settings.surfaces) {
+        case SurfacePath::automatic: return ctx.has_ray_query;
+        case SurfacePath::bvh: return false;
+        case SurfacePath::rayquery:
+            if (!ctx.has_ray_query)
+                return fail("surfaces: rayquery requested, but " + ctx.device_name +
+                            " has no VK_KHR_ray_query + VK_KHR_acceleration_structure (use --surfaces bvh)");
+            return true;
+    }
+    return false;
+}
+
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                    const RenderSettings& settings) {
+    FF_TRY(rq, use_ray_query(ctx, settings));
+    FF_TRY(gpu, upload_scene(ctx, geometry, rq));
+    return create(ctx, scene, std::make_shared<const GpuScene>(std::move(gpu)), settings);
+}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene,
+                                                   std::shared_ptr<const GpuScene> gpu, const RenderSettings& settings) {
     std::unique_ptr<Renderer> r(new Renderer());
     r->ctx_ = &ctx;
     r->scene_ = scene;
@@ -29,19 +49,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
     if (settings.max_per_pixel < 1 || settings.max_per_pixel > 128)
         return fail("max-per-pixel: must be in 1..128");
-
-    bool rq = false;
-    switch (settings.surfaces) {
-        case SurfacePath::automatic: rq = ctx.has_ray_query; break;
-        case SurfacePath::bvh: rq = false; break;
-        case SurfacePath::rayquery:
-            if (!ctx.has_ray_query)
-                return fail("surfaces: rayquery requested, but " + ctx.device_name +
-                            " has no VK_KHR_ray_query + VK_KHR_acceleration_structure (use --surfaces bvh)");
-            rq = true;
-            break;
-    }
-    FF_TRY(gpu, upload_scene(ctx, geometry, rq));
+    FF_TRY(rq, use_ray_query(ctx, settings));
+    if (rq && !gpu->has_tlas) return fail("surfaces: the scene was uploaded without ray-query structures");
     r->gpu_ = std::move(gpu);
     FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, uint32_t(std::max<size_t>(scene.lights.size(), 1))));
     r->shadow_ = std::move(shadow);
@@ -80,10 +89,7 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
         uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
         if (y0 == y1) continue;
         timer_.begin(cmd, "strands");
-        if (settings_.hair)
-            strands_.record_band(cmd, frame_, gpu_, shadow_.composite, surface_depth_, y0, y1, b);
-        else
-            strands_.record_band(cmd, frame_, GpuScene{}, shadow_.composite, surface_depth_, y0, y1, b);
+        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_.composite, surface_depth_, y0, y1, b);
         timer_.end(cmd);
         timer_.begin(cmd, "resolve");
         resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1, b);
@@ -94,7 +100,7 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
 Result<FrameImage> Renderer::render(FrameStats* stats) {
     auto t0 = std::chrono::steady_clock::now();
     const uint32_t w = scene_.camera.width, h = scene_.camera.height;
-    gpu::GpuFrame f = make_frame(scene_, gpu_.bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
+    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
     std::memcpy(frame_.mapped, &f, sizeof(f));
 
     std::map<std::string, double> ms;
@@ -107,9 +113,9 @@ Result<FrameImage> Renderer::render(FrameStats* stats) {
     };
     ctx_->run([&](VkCommandBuffer cmd) {
         timer_.begin_frame(cmd);
-        if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, gpu_);
-        shadow_.record_hair(cmd, timer_, frame_, gpu_, settings_.hair && settings_.hair_shadows);
-        surface_.record(cmd, timer_, frame_, gpu_, shadow_.composite, surface_color_, surface_depth_, w, h);
+        if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, *gpu_);
+        shadow_.record_hair(cmd, timer_, frame_, *gpu_, settings_.hair && settings_.hair_shadows);
+        surface_.record(cmd, timer_, frame_, *gpu_, shadow_.composite, surface_color_, surface_depth_, w, h);
         record_bands(cmd, bands_);
     });
     mesh_shadows_valid_ = true;
@@ -151,9 +157,9 @@ Result<FrameImage> Renderer::render(FrameStats* stats) {
         }
         stats->width = w;
         stats->height = h;
-        stats->triangles = gpu_.triangle_count;
-        stats->strands = gpu_.strand_count;
-        stats->segments = gpu_.segment_count;
+        stats->triangles = gpu_->triangle_count;
+        stats->strands = gpu_->strand_count;
+        stats->segments = gpu_->segment_count;
         stats->bands = bands_;
         stats->retries = retries;
         stats->pool_bytes = strands_.nodes.size;

@@ -17,6 +17,12 @@ class Renderer {
 public:
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                     const RenderSettings& settings);
+    // Shares an uploaded scene between renderers (the viewer keeps a full and a preview resolution).
+    // The scene must have been uploaded with ray-query structures if settings ask for them.
+    static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene,
+                                                    std::shared_ptr<const GpuScene> gpu, const RenderSettings& settings);
+    // Which surface path settings select on this device (an error if rayquery is asked for and missing).
+    static Result<bool> use_ray_query(const vk::Context& ctx, const RenderSettings& settings);
     // Renders one frame and reads it back.
     Result<FrameImage> render(FrameStats* stats = nullptr);
 
@@ -24,7 +30,8 @@ public:
     void set_camera(const CameraDesc& camera);
     const Scene& scene() const { return scene_; }
     const RenderSettings& settings() const { return settings_; }
-    const GpuScene& gpu_scene() const { return gpu_; }
+    const GpuScene& gpu_scene() const { return *gpu_; }
+    std::shared_ptr<const GpuScene> shared_gpu_scene() const { return gpu_; }
     bool ray_query() const { return surface_.ray_query; }
 
 private:
@@ -34,7 +41,8 @@ private:
     vk::Context* ctx_ = nullptr;
     Scene scene_;
     RenderSettings settings_;
-    GpuScene gpu_;
+    std::shared_ptr<const GpuScene> gpu_;
+    GpuScene empty_;  // no strands: what the strand pass sees with settings.hair off
     ShadowPass shadow_;
     SurfacePass surface_;
     StrandPass strands_;
