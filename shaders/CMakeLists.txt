@@ -1,6 +1,7 @@
 # Every shader is compiled to SPIR-V at build time; a broken shader fails the build, not a frame.
 # The target env is Vulkan 1.3 (SPIR-V 1.6): ray-query shaders need SPIR-V 1.4 or later, and
-# glslang's default target would silently produce SPIR-V 1.0.
+# glslang's default target would silently produce SPIR-V 1.0. No -gVS: glslang 12 emits invalid debug
+# info for arrays sized by specialization constants (resolve.comp).
 set(FF_SHADER_OUT ${CMAKE_BINARY_DIR}/shaders CACHE INTERNAL "")
 file(MAKE_DIRECTORY ${FF_SHADER_OUT})
 
@@ -12,7 +13,7 @@ function(ff_compile_shaders out_var)
     set(dep ${FF_SHADER_OUT}/${name}.d)
     add_custom_command(
       OUTPUT ${spv}
-      COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.3 -gVS
+      COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.3
               -I${CMAKE_SOURCE_DIR}/shaders/include -I${CMAKE_SOURCE_DIR}/shaders
               --depfile ${dep} -o ${spv} ${src}
       DEPENDS ${src}

@@ -53,7 +53,9 @@ void draw_segment(uint s) {
             for (int ox = -r; ox <= r; ++ox) {
                 int tx = x + ox, ty = y + oy;
                 if (tx < 0 || ty < 0 || tx >= int(res) || ty >= int(res)) continue;
-                atomicMin(hair_depth[L.shadow.x + uint(ty) * res + uint(tx)], bits);
+                uint at = L.shadow.x + uint(ty) * res + uint(tx);
+                // Dense hair hits the same texels many times: a plain read skips most atomics.
+                if (hair_depth[at] > bits) atomicMin(hair_depth[at], bits);
             }
         }
     }

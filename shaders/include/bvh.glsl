@@ -18,7 +18,7 @@ Hit bvh_trace(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     hit.t = -1.0;
     hit.prim = 0u;
     hit.uv = vec2(0.0);
-    vec3 inv_d = 1.0 / d;  // IEEE: +-inf for zero components, which the slab test handles
+    vec3 inv_d = ray_inverse_direction(d);
     uint stack[FF_BVH_STACK];
     uint sp = 0u;
     uint node = 0u;
@@ -36,7 +36,7 @@ Hit bvh_trace(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
                 uint prim = bvh_prims[first + i];
                 vec3 r = intersect_triangle(o, d, tri_pos[3u * prim].xyz, tri_pos[3u * prim + 1u].xyz,
                                             tri_pos[3u * prim + 2u].xyz);
-                if (r.x >= tmin && r.x < best) {
+                if (r.x > tmin && r.x < best) {
                     best = r.x;
                     hit.t = r.x;
                     hit.prim = prim;

@@ -14,8 +14,8 @@
 #ifndef FF_COVERAGE_GLSL
 #define FF_COVERAGE_GLSL
 
-// Antiderivative of clamp(u, 0, 1).
-float clamp_integral(float u) { return u <= 0.0 ? 0.0 : (u >= 1.0 ? u - 0.5 : 0.5 * u * u); }
+
+
 
 // Signed integral of clamp(x, 0, 1) dy along the edge a -> b, restricted to 0 <= y <= 1.
 // a and b are relative to the pixel's lower corner.
@@ -29,7 +29,10 @@ float edge_integral(vec2 a, vec2 b) {
     float xl = a.x + (ylo - a.y) * slope;
     float xh = a.x + (yhi - a.y) * slope;
     float dx = xh - xl;
-    float mean = abs(dx) > 1e-6 ? (clamp_integral(xh) - clamp_integral(xl)) / dx : clamp(0.5 * (xl + xh), 0.0, 1.0);
+    // Integral of clamp(x, 0, 1) over [xl, xh] without cancellation: (b^2 - a^2) / 2 as (b - a)(a + b) / 2 on the
+    // clamped ends plus the length beyond 1; every difference is of nearby floats, hence exact.
+    float ca = clamp(xl, 0.0, 1.0), cb = clamp(xh, 0.0, 1.0);
+    float mean = dx != 0.0 ? ((cb - ca) * (0.5 * (ca + cb)) + (max(xh, 1.0) - max(xl, 1.0))) / dx : clamp(xl, 0.0, 1.0);
     float v = (yhi - ylo) * mean;
     return dy > 0.0 ? v : -v;
 }

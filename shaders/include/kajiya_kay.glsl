@@ -11,12 +11,13 @@
 vec3 kajiya_kay(vec3 t, vec3 l, vec3 e, vec3 kd, vec3 ks, float shininess, float shift) {
     float ct = clamp(dot(t, l), -1.0, 1.0);
     float cp = clamp(dot(t, e), -1.0, 1.0);
-    float theta = acos(ct);
-    float phi = acos(cp);
-    float sin_theta = sqrt(max(0.0, 1.0 - ct * ct));
-    float c = cos(theta + phi - 3.14159265358979 - shift);
+    // theta, phi in [0, pi]: their sines are the non-negative roots. No acos (Mesa's is a low-order
+    // approximation): cos(theta + phi - pi - psi) = -(cos(theta + phi) cos(psi) + sin(theta + phi) sin(psi)).
+    float st = sqrt(max(0.0, 1.0 - ct * ct));
+    float sp = sqrt(max(0.0, 1.0 - cp * cp));
+    float c = -((ct * cp - st * sp) * cos(shift) + (st * cp + ct * sp) * sin(shift));
     float spec = c > 0.0 ? pow(c, shininess) : 0.0;
-    return kd * sin_theta + ks * spec;
+    return kd * st + ks * spec;
 }
 
 #endif

@@ -1,0 +1,56 @@
+#version 460
+// Shader unit test: strand footprints and their exact pixel coverage (coverage.glsl); compared with a
+// polygon-clipping reference by tests/gpu/test_shaders.cpp.
+#extension GL_GOOGLE_include_directive : require
+#include "ff_shared.h"
+#include "coverage.glsl"
+
+layout(local_size_x = FF_LINEAR_GROUP) in;
+// 6 vec4 per case, see main(); results use the explicit layout of mode 0.
+layout(set = 0, binding = 0, std430) readonly buffer Cases { vec4 cases[]; };
+layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; };
+layout(push_constant) uniform Push {
+    uint count;
+    uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral
+} pc;
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count) return;
+    uint b = 6u * i;
+    if (pc.mode == 2u) {
+        // (a, b): the edge both ways (the sign must flip)
+        vec4 c = cases[b];
+        results[b] = vec4(edge_integral(c.xy, c.zw), edge_integral(c.zw, c.xy), 0.0, 0.0);
+        return;
+    }
+    Footprint f;
+    vec2 pixel;
+    if (pc.mode == 0u) {
+        // (q0, q1), (q2, q3), (c0[0], c0[1]), (c0[2], c1[0]), (c1[1], c1[2]), (cap0, cap1, pixel)
+        f.q0 = cases[b].xy;
+        f.q1 = cases[b].zw;
+        f.q2 = cases[b + 1u].xy;
+        f.q3 = cases[b + 1u].zw;
+        f.c0[0] = cases[b + 2u].xy;
+        f.c0[1] = cases[b + 2u].zw;
+        f.c0[2] = cases[b + 3u].xy;
+        f.c1[0] = cases[b + 3u].zw;
+        f.c1[1] = cases[b + 4u].xy;
+        f.c1[2] = cases[b + 4u].zw;
+        f.cap0 = cases[b + 5u].x != 0.0;
+        f.cap1 = cases[b + 5u].y != 0.0;
+        pixel = cases[b + 5u].zw;
+    } else {
+        // (s0, s1), (n0, n1), (m0, m1, h0, h1), (cap0, cap1, pixel)
+        vec4 s = cases[b], n = cases[b + 1u], m = cases[b + 2u], c = cases[b + 3u];
+        f = segment_footprint(s.xy, s.zw, n.xy, m.x, n.zw, m.y, m.z, m.w, c.x, c.y);
+        pixel = c.zw;
+    }
+    results[b] = vec4(f.q0, f.q1);
+    results[b + 1u] = vec4(f.q2, f.q3);
+    results[b + 2u] = vec4(f.c0[0], f.c0[1]);
+    results[b + 3u] = vec4(f.c0[2], f.c1[0]);
+    results[b + 4u] = vec4(f.c1[1], f.c1[2]);
+    results[b + 5u] = vec4(f.cap0 ? 1.0 : 0.0, f.cap1 ? 1.0 : 0.0, footprint_coverage(f, pixel), 0.0);
+}
