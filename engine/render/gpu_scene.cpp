@@ -1,5 +1,6 @@
 #include "render/gpu_scene.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "accel/bvh.h"
@@ -73,7 +74,7 @@ static Result<AccelStructure> build_as(vk::Context& ctx, VkAccelerationStructure
     return as;
 }
 
-Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query) {
+Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query, bool spatial_order) {
     GpuScene s;
     s.bounds = geo.bounds;
 
@@ -155,9 +156,34 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
         points[i] = glm::vec4(st.points[i], st.thickness[i]);
         colors[i] = glm::vec4(st.color[i], 1.0f - st.transparency[i]);
     }
+    // Segments are submitted strand by strand, the strands in Morton order of their middle point:
+    // strands near each other in space are drawn near each other in time, so one pixel's fragments
+    // land close together in the node pool and the resolve's list walk stays in cache (the pool is
+    // far larger than the caches of a CPU device). Blending is order-independent, so this changes
+    // speed only.
+    std::vector<uint32_t> order(st.strand_count());
+    for (uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    if (spatial_order && !order.empty()) {
+        glm::vec3 lo = geo.bounds.lo, ext = glm::max(geo.bounds.extent(), glm::vec3(1e-20f));
+        auto spread = [](uint32_t v) {  // 10 bits -> every third bit
+            v &= 0x3ff;
+            v = (v | (v << 16)) & 0x030000ff;
+            v = (v | (v << 8)) & 0x0300f00f;
+            v = (v | (v << 4)) & 0x030c30c3;
+            v = (v | (v << 2)) & 0x09249249;
+            return v;
+        };
+        std::vector<uint32_t> key(order.size());
+        for (uint32_t k = 0; k < order.size(); ++k) {
+            glm::vec3 p = st.points[(st.first[k] + st.first[k + 1]) / 2];
+            glm::uvec3 q = glm::uvec3(glm::clamp((p - lo) / ext, 0.0f, 1.0f) * 1023.0f);
+            key[k] = spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2);
+        }
+        std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+    }
     std::vector<glm::uvec2> segs;
     segs.reserve(st.segment_count());
-    for (uint32_t k = 0; k < st.strand_count(); ++k) {
+    for (uint32_t k : order) {
         uint32_t a = st.first[k], b = st.first[k + 1];
         for (uint32_t i = a; i + 1 < b; ++i) {
             uint32_t flags = (i == a ? FF_SEG_ROOT : 0u) | (i + 2 == b ? FF_SEG_TIP : 0u);

@@ -39,6 +39,9 @@ struct GpuScene {
     double bvh_build_ms = 0.0, accel_build_ms = 0.0;
 };
 
-Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geometry, bool build_ray_query);
+// spatial_order: submit strands in Morton order of their middle point (faster; off only to test
+// that the result does not depend on the order).
+Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geometry, bool build_ray_query,
+                              bool spatial_order = true);
 
 }  // namespace ff

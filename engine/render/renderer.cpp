@@ -24,7 +24,7 @@ Result<bool> Renderer::use_ray_query(const vk::Context& ctx, const RenderSetting
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                    const RenderSettings& settings) {
     FF_TRY(rq, use_ray_query(ctx, settings));
-    FF_TRY(gpu, upload_scene(ctx, geometry, rq));
+    FF_TRY(gpu, upload_scene(ctx, geometry, rq, settings.spatial_order && !std::getenv("FF_NO_SPATIAL")));
     return create(ctx, scene, std::make_shared<const GpuScene>(std::move(gpu)), settings);
 }
 

@@ -24,6 +24,7 @@ struct RenderSettings {
     float hair_depth_bias = 3.0f;
     bool hair_shadows = true;        // hair drawn into the composite shadow buffers
     bool hair = true;                // draw the strands at all
+    bool spatial_order = true;       // submit strands in Morton order (speed only; tests turn it off)
 };
 
 struct FrameStats {
