@@ -22,7 +22,10 @@ static const char* usage =
     "  --surfaces MODE          rayquery | bvh | auto (default auto: ray queries when the device has them)\n"
     "  --shadow-res N           shadow-buffer resolution (default 2048)\n"
     "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
-    "  --spp N                  surface samples per pixel per axis (default 1)\n"
+    "  --method blend|raytrace  the seed method (default), or the brute-force reference: everything ray\n"
+    "                           traced, strands as cylinders, exact shadows\n"
+    "  --spp N                  reference samples per pixel, a square: 1, 4, 16, ... 1024 (default 16)\n"
+    "  --surface-spp N          blend method: surface samples per pixel per axis (default 1)\n"
     "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32, at most 128)\n"
     "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
     "  --hair-shadows on|off    hair in the composite shadow buffers (default on)\n"
@@ -107,7 +110,7 @@ int main(int argc, char** argv) {
     uint32_t frames = 1;
     bool quiet = false, validation = false;
     auto bad = [&](const std::string& msg) {
-        std::fprintf(stderr, "filiform-render: %s\n", msg.c_str());
+        std::fprintf(stderr, "filiform-render: error: %s\n", msg.c_str());
         return 2;
     };
     for (int i = 1; i < argc; ++i) {
@@ -140,7 +143,15 @@ int main(int argc, char** argv) {
         } else if (a == "--pcf") {
             if (!uint_opt(settings.pcf)) return bad("--pcf: expects a positive integer");
         } else if (a == "--spp") {
-            if (!uint_opt(settings.surface_spp)) return bad("--spp: expects a positive integer");
+            if (!uint_opt(settings.raytrace_spp)) return bad("--spp: expects a positive integer");
+        } else if (a == "--surface-spp") {
+            if (!uint_opt(settings.surface_spp)) return bad("--surface-spp: expects a positive integer");
+        } else if (a == "--method") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m == "blend") settings.method = Method::blend;
+            else if (m == "raytrace") settings.method = Method::raytrace;
+            else return bad("--method: expects blend or raytrace, got '" + m + "'");
         } else if (a == "--max-per-pixel") {
             if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
         } else if (a == "--fragment-budget") {
@@ -217,7 +228,13 @@ int main(int argc, char** argv) {
     Result<FrameImage> image = fail("no frame rendered");
     for (uint32_t i = 0; i < frames; ++i) {
         if (frames > 1 && !quiet) std::fprintf(stderr, isatty(2) ? "\rframe %u/%u" : "frame %u/%u\n", i + 1, frames);
-        image = (*renderer)->render(&stats);
+        auto progress = [&](uint32_t done, uint32_t total) {
+            if (quiet) return;
+            std::fprintf(stderr, isatty(2) ? "\r  raytrace: %u/%u samples per pixel" : "  raytrace: %u/%u samples per pixel\n",
+                         done, total);
+            if (isatty(2) && done == total) std::fprintf(stderr, "\n");
+        };
+        image = (*renderer)->render(&stats, progress);
         if (!image) return error(image.error());
         if (i > 0 || frames == 1) runs.push_back(stats);
     }

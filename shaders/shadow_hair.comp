@@ -35,6 +35,8 @@ void draw_segment(uint s) {
     float half_w = 0.5 * max(a.w, b.w) / light_texel_size(L, max(min(qa.w, qb.w), 1e-6));
     int r = int(min(floor(half_w), 4.0));
     float len = max(abs(tb.x - ta.x), abs(tb.y - ta.y));
+    vec2 dir2 = tb - ta;
+    vec2 across = dot(dir2, dir2) > 0.0 ? normalize(vec2(-dir2.y, dir2.x)) : vec2(1.0, 0.0);
     uint steps = uint(min(ceil(len * 2.0), 8192.0)) + 1u;
     int last_x = -1000000, last_y = -1000000;
     for (uint i = 0u; i <= steps; ++i) {
@@ -49,14 +51,15 @@ void draw_segment(uint s) {
         float z = uint(L.origin.w) == FF_LIGHT_SPOT ? 1.0 / mix(1.0 / qa.w, 1.0 / qb.w, t) : mix(qa.w, qb.w, t);
         float d = max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0);
         uint bits = floatBitsToUint(d);
-        for (int oy = -r; oy <= r; ++oy) {
-            for (int ox = -r; ox <= r; ++ox) {
-                int tx = x + ox, ty = y + oy;
-                if (tx < 0 || ty < 0 || tx >= int(res) || ty >= int(res)) continue;
-                uint at = L.shadow.x + uint(ty) * res + uint(tx);
-                // Dense hair hits the same texels many times: a plain read skips most atomics.
-                if (hair_depth[at] > bits) atomicMin(hair_depth[at], bits);
-            }
+        // A strand wider than a texel is widened across the line only: spreading along it would put
+        // its own nearer depths onto the texels a lit strand reads (self-shadowing).
+        for (int k = -r; k <= r; ++k) {
+            vec2 q = p + float(k) * across;
+            int tx = int(floor(q.x)), ty = int(floor(q.y));
+            if (tx < 0 || ty < 0 || tx >= int(res) || ty >= int(res)) continue;
+            uint at = L.shadow.x + uint(ty) * res + uint(tx);
+            // Dense hair hits the same texels many times: a plain read skips most atomics.
+            if (hair_depth[at] > bits) atomicMin(hair_depth[at], bits);
         }
     }
 }

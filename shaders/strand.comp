@@ -33,6 +33,7 @@ layout(push_constant) uniform Push {
 } pc;
 
 float shadow_texel(uint i) { return shadow_map[i]; }
+#include "strand_geometry.glsl"
 #include "hair_shading.glsl"
 
 const float NEAR = 1e-4;
@@ -75,21 +76,12 @@ void draw_segment(uint s) {
     vec3 s0 = camera_project(cam, P0.xyz), s1 = camera_project(cam, P1.xyz);
     if (s0.z <= NEAR || s1.z <= NEAR) return;  // segments crossing the camera plane are not drawn
 
-    // Neighbours (for mitred joints and smooth tangents).
+    // Neighbours (for mitred joints), and smooth tangents.
     vec3 sp = s0, sn = s1;
-    vec3 tan0 = t, tan1 = t;
-    if (!root) {
-        vec3 Pp = points[i0 - 1u].xyz;
-        sp = camera_project(cam, Pp);
-        vec3 dp = P0.xyz - Pp;
-        if (dot(dp, dp) > 0.0) tan0 = normalize(normalize(dp) + t);
-    }
-    if (!tip) {
-        vec3 Pn = points[i0 + 2u].xyz;
-        sn = camera_project(cam, Pn);
-        vec3 dn = Pn - P1.xyz;
-        if (dot(dn, dn) > 0.0) tan1 = normalize(t + normalize(dn));
-    }
+    if (!root) sp = camera_project(cam, points[i0 - 1u].xyz);
+    if (!tip) sn = camera_project(cam, points[i0 + 2u].xyz);
+    vec3 tan0, tan1;
+    segment_tangents(seg, t, tan0, tan1);
 
     float h0 = 0.5 * P0.w * camera_pixels_per_unit(cam, s0.z);
     float h1 = 0.5 * P1.w * camera_pixels_per_unit(cam, s1.z);

@@ -209,6 +209,9 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     s.segments = std::move(sb);
     s.strand_material = std::move(smb);
     s.hair_materials = std::move(hmb);
+    s.cpu_triangles = std::move(soup);
+    s.cpu_segments = segs;
+    s.cpu_points = points;
     s.point_count = uint32_t(points.size());
     s.segment_count = uint32_t(segs.size());
     s.strand_count = uint32_t(st.strand_count());

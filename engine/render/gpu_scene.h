@@ -35,6 +35,11 @@ struct GpuScene {
     // Strands.
     vk::Buffer points, colors, segments, strand_material, hair_materials;
     uint32_t point_count = 0, segment_count = 0, strand_count = 0;
+    // CPU copies of what the reference tracer builds its BVH from (triangle soup, segment records
+    // in GPU order, points with diameters).
+    std::vector<glm::vec3> cpu_triangles;
+    std::vector<glm::uvec2> cpu_segments;
+    std::vector<glm::vec4> cpu_points;
     Bounds bounds;
     double bvh_build_ms = 0.0, accel_build_ms = 0.0;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "render/frame_constants.h"
@@ -49,6 +50,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
     if (settings.max_per_pixel < 1 || settings.max_per_pixel > 128)
         return fail("max-per-pixel: must be in 1..128");
+    {
+        uint32_t n = uint32_t(std::lround(std::sqrt(double(settings.raytrace_spp))));
+        if (settings.raytrace_spp < 1 || settings.raytrace_spp > 1024 || n * n != settings.raytrace_spp)
+            return fail("spp: the reference takes a square number of samples per pixel (1, 4, 9, 16, ... 1024), got " +
+                        std::to_string(settings.raytrace_spp));
+    }
     FF_TRY(rq, use_ray_query(ctx, settings));
     if (rq && !gpu->has_tlas) return fail("surfaces: the scene was uploaded without ray-query structures");
     r->gpu_ = std::move(gpu);
@@ -97,7 +104,55 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
     }
 }
 
-Result<FrameImage> Renderer::render(FrameStats* stats) {
+Result<FrameImage> Renderer::render_reference(FrameStats* stats,
+                                             const std::function<void(uint32_t, uint32_t)>& progress) {
+    auto t0 = std::chrono::steady_clock::now();
+    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
+    if (!raytrace_) {
+        FF_TRY(pass, RaytracePass::create(*ctx_, *gpu_, w, h));
+        raytrace_ = std::move(pass);
+    }
+    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, settings_, FF_SURFACES_BVH);
+    std::memcpy(frame_.mapped, &f, sizeof(f));
+    uint32_t n = uint32_t(std::lround(std::sqrt(double(settings_.raytrace_spp))));
+    raytrace_->render(*ctx_, timer_, frame_, *gpu_, n, progress);
+    std::vector<std::pair<std::string, double>> passes;
+    double total = 0.0;
+    for (auto& [name, ms] : timer_.results()) total += ms;
+    passes.emplace_back("raytrace", total);
+
+    FrameImage img;
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(size_t(w) * h);
+    img.depth.resize(size_t(w) * h);
+    vk::download(*ctx_, raytrace_->accum, img.rgba.data(), img.rgba.size() * sizeof(glm::vec4));
+    vk::download(*ctx_, raytrace_->depth, img.depth.data(), img.depth.size() * sizeof(float));
+    // Box filter over the pixel's samples, then "over" the background (as the resolve pass does).
+    const glm::vec4 bg = scene_.background;
+    const float inv = 1.0f / float(n * n);
+    for (glm::vec4& p : img.rgba) {
+        p *= inv;
+        p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * glm::vec3(bg) * bg.a, p.a + (1.0f - p.a) * bg.a);
+    }
+    if (stats) {
+        *stats = FrameStats{};
+        stats->device = ctx_->device_name;
+        stats->surface_path = "bvh";
+        stats->passes = passes;
+        stats->gpu_ms = total;
+        stats->width = w;
+        stats->height = h;
+        stats->triangles = gpu_->triangle_count;
+        stats->strands = gpu_->strand_count;
+        stats->segments = gpu_->segment_count;
+        stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return img;
+}
+
+Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress) {
+    if (settings_.method == Method::raytrace) return render_reference(stats, progress);
     auto t0 = std::chrono::steady_clock::now();
     const uint32_t w = scene_.camera.width, h = scene_.camera.height;
     gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);

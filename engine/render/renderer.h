@@ -9,6 +9,7 @@
 #include "render/resolve_pass.h"
 #include "render/shadow_pass.h"
 #include "render/strand_pass.h"
+#include "render/raytrace_pass.h"
 #include "render/surface_pass.h"
 
 namespace ff {
@@ -23,8 +24,9 @@ public:
                                                     std::shared_ptr<const GpuScene> gpu, const RenderSettings& settings);
     // Which surface path settings select on this device (an error if rayquery is asked for and missing).
     static Result<bool> use_ray_query(const vk::Context& ctx, const RenderSettings& settings);
-    // Renders one frame and reads it back.
-    Result<FrameImage> render(FrameStats* stats = nullptr);
+    // Renders one frame and reads it back. `progress` (done, total) reports long reference renders.
+    Result<FrameImage> render(FrameStats* stats = nullptr,
+                              const std::function<void(uint32_t, uint32_t)>& progress = {});
 
     // Moves the camera (same image size). Lights and shadow buffers are unaffected.
     void set_camera(const CameraDesc& camera);
@@ -37,6 +39,7 @@ public:
 private:
     Renderer() = default;
     void record_bands(VkCommandBuffer cmd, uint32_t bands);
+    Result<FrameImage> render_reference(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress);
 
     vk::Context* ctx_ = nullptr;
     Scene scene_;
@@ -47,6 +50,7 @@ private:
     SurfacePass surface_;
     StrandPass strands_;
     ResolvePass resolve_;
+    std::optional<RaytracePass> raytrace_;  // created on first use of Method::raytrace
     vk::Timer timer_;
     vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
     bool mesh_shadows_valid_ = false;

@@ -10,7 +10,13 @@ namespace ff {
 
 enum class SurfacePath { automatic, rayquery, bvh };
 
+// How the frame is made: the seed method (shadow buffers + pixel blending), or the brute-force
+// reference (everything ray traced, strands as cylinders, supersampled, exact shadows).
+enum class Method { blend, raytrace };
+
 struct RenderSettings {
+    Method method = Method::blend;
+    uint32_t raytrace_spp = 16;      // reference: samples per pixel, a square (1, 4, 16, ..., 1024)
     SurfacePath surfaces = SurfacePath::automatic;  // automatic prefers ray queries
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side

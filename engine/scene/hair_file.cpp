@@ -122,7 +122,7 @@ Result<HairFile> parse_hair_bytes(std::span<const uint8_t> bytes, const std::str
     const uint64_t off_color = need;
     if (out.has_color) need += pc * 12;
     if (size != need)
-        return fail(prefix + "file size " + num(size) + " does not match the " + num(need) +
+        return fail(prefix + "size: file size " + num(size) + " does not match the " + num(need) +
                     " bytes the header's arrays need" + (size < need ? " (truncated)" : " (trailing bytes)"));
 
     // From here on every count is bounded by the file size, so allocating from it is safe.

@@ -1,5 +1,8 @@
 // Closest-hit traversal of the CPU-built BVH (engine/accel/bvh.h): a short stack, near child first.
-// The includer declares the buffers: bvh_nodes (GpuBvhNode[]), bvh_prims (uint[]), tri_pos (vec4[], 3 per triangle).
+// The includer declares the buffers bvh_nodes (GpuBvhNode[]) and bvh_prims (uint[]), and either
+// tri_pos (vec4[], 3 per triangle: the leaves are triangles) or, with FF_BVH_CUSTOM_LEAF defined,
+// a function  vec3 bvh_leaf_hit(uint prim, vec3 o, vec3 d)  returning (t, u, v), t < 0 for a miss
+// (the reference tracer's mixed triangles and strand segments).
 #ifndef FF_BVH_GLSL
 #define FF_BVH_GLSL
 
@@ -34,8 +37,12 @@ Hit bvh_trace(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
         if (count > 0u) {
             for (uint i = 0u; i < count; ++i) {
                 uint prim = bvh_prims[first + i];
+#ifdef FF_BVH_CUSTOM_LEAF
+                vec3 r = bvh_leaf_hit(prim, o, d);
+#else
                 vec3 r = intersect_triangle(o, d, tri_pos[3u * prim].xyz, tri_pos[3u * prim + 1u].xyz,
                                             tri_pos[3u * prim + 2u].xyz);
+#endif
                 if (r.x > tmin && r.x < best) {
                     best = r.x;
                     hit.t = r.x;

@@ -15,10 +15,14 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
         bool inside;
         vec3 l = light_vector(L, p, inside);
         if (!inside) continue;
-        // The strand's own line is in the hair map at its own depth: the bias (in texels of depth)
-        // keeps a lit strand from shadowing itself.
+        // The strand's own line is in the hair map at its own depth. The bias keeps a lit strand
+        // from shadowing itself: a constant number of texels, plus the depth the strand itself
+        // spans over the PCF kernel's reach when it is tilted toward the light (slope-scaled).
         float z = light_project(L, p).w;
-        float bias = frame.bias.z * light_texel_size(L, z) / (L.depth.y - L.depth.x);
+        float ctl = abs(dot(t, L.direction.xyz));
+        float slope = min(ctl / sqrt(max(1.0 - ctl * ctl, 1e-4)), 8.0);
+        float reach = 0.5 * float(frame.counts.z) + 1.0;
+        float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, p, bias, frame.counts.z);
         if (s <= 0.0) continue;
         c += s * L.radiance.rgb * kajiya_kay(t, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);

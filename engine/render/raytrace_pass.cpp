@@ -1,0 +1,74 @@
+#include "render/raytrace_pass.h"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+
+#include "accel/bvh.h"
+#include "ff_shared.h"
+
+namespace ff {
+
+Result<RaytracePass> RaytracePass::create(vk::Context& ctx, const GpuScene& scene, uint32_t width, uint32_t height) {
+    RaytracePass p;
+    p.width = width;
+    p.height = height;
+    // Primitives: the triangles as they are, then one "triangle" per segment whose bounding box is
+    // the segment's cylinder box (the builder only looks at primitive bounds and centroids).
+    auto t0 = std::chrono::steady_clock::now();
+    std::vector<glm::vec3> soup = scene.cpu_triangles;
+    soup.reserve(soup.size() + scene.cpu_segments.size() * 3);
+    for (const glm::uvec2& seg : scene.cpu_segments) {
+        glm::vec4 a = scene.cpu_points[seg.x], b = scene.cpu_points[seg.x + 1];
+        float r = 0.25f * (a.w + b.w);
+        glm::vec3 lo = glm::min(glm::vec3(a), glm::vec3(b)) - r, hi = glm::max(glm::vec3(a), glm::vec3(b)) + r;
+        soup.push_back(lo);
+        soup.push_back(hi);
+        soup.push_back(0.5f * (lo + hi));
+    }
+    Bvh bvh = build_bvh(soup);
+    p.bvh_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    FF_TRY(nodes, vk::upload_new(ctx, std::span<const gpu::GpuBvhNode>(bvh.nodes), 0, "reference BVH nodes"));
+    FF_TRY(prims, vk::upload_new(ctx, std::span<const uint32_t>(bvh.prims), 0, "reference BVH primitives"));
+    p.nodes_ = std::move(nodes);
+    p.prims_ = std::move(prims);
+    uint64_t px = uint64_t(width) * height;
+    FF_TRY(acc, vk::Buffer::create(ctx, px * 16, 0, vk::Memory::gpu, "reference accumulation"));
+    FF_TRY(dep, vk::Buffer::create(ctx, px * 4, 0, vk::Memory::gpu, "reference depth"));
+    p.accum = std::move(acc);
+    p.depth = std::move(dep);
+    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+    for (int i = 1; i <= 12; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, "raytrace.comp", types, 4 * sizeof(uint32_t)));
+    p.pipeline_ = std::move(pipe);
+    return p;
+}
+
+void RaytracePass::render(vk::Context& ctx, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
+                          uint32_t n, const std::function<void(uint32_t, uint32_t)>& progress) {
+    // About 1M primary samples per submission keeps progress lines a few seconds apart.
+    uint64_t px = uint64_t(width) * height;
+    uint32_t rows = uint32_t(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(px * n, 1), 1, n));
+    for (uint32_t row0 = 0; row0 < n; row0 += rows) {
+        ctx.run([&](VkCommandBuffer cmd) {
+            if (row0 == 0) {
+                timer.begin_frame(cmd);
+                vkCmdFillBuffer(cmd, accum.handle, 0, VK_WHOLE_SIZE, 0);
+                vkCmdFillBuffer(cmd, depth.handle, 0, VK_WHOLE_SIZE, 0x7f800000u);  // +inf
+                vk::barrier(cmd);  // cleared before accumulation
+            }
+            timer.begin(cmd, "raytrace");
+            pipeline_.bind(cmd, {{&frame}, {&scene.tri_pos}, {&scene.tri_nrm}, {&scene.mesh_materials}, {&nodes_},
+                                 {&prims_}, {&scene.points}, {&scene.colors}, {&scene.segments},
+                                 {&scene.strand_material}, {&scene.hair_materials}, {&accum}, {&depth}});
+            uint32_t push[4] = {scene.triangle_count, n, row0, rows};
+            pipeline_.push(cmd, push, sizeof(push));
+            vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
+            vk::barrier(cmd);  // the next batch accumulates onto this one; readback follows the last
+            timer.end(cmd);
+        });
+        if (progress) progress(std::min(n, row0 + rows) * n, n * n);
+    }
+}
+
+}  // namespace ff

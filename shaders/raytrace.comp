@@ -1,0 +1,202 @@
+#version 460
+// Reference renderer (seed 13.2, brute force): meshes as triangles and every strand segment as an
+// explicit cylinder (flat end caps at the strand's root and tip), in one BVH. Each pixel's square
+// is supersampled on a jittered n x n grid; every hit is shaded with exact ray-traced shadows
+// (meshes and hair are opaque occluders; a strand's own segment and its neighbours do not shadow
+// it, as in the blending method) and the same shading functions. A strand with opacity < 1 is hit
+// stochastically with probability = opacity. One dispatch adds `rows` sample rows to an
+// accumulation buffer (sum of premultiplied colour, hit count), so long renders report progress.
+#extension GL_GOOGLE_include_directive : require
+#include "ff_shared.h"
+#include "frame.glsl"
+#include "camera.glsl"
+
+layout(local_size_x = FF_TILE_X, local_size_y = FF_TILE_Y) in;
+layout(set = 0, binding = 1, std430) readonly buffer TriPos { vec4 tri_pos[]; };
+layout(set = 0, binding = 2, std430) readonly buffer TriNrm { vec4 tri_nrm[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Materials { GpuMeshMaterial materials[]; };
+layout(set = 0, binding = 4, std430) readonly buffer Nodes { GpuBvhNode bvh_nodes[]; };
+layout(set = 0, binding = 5, std430) readonly buffer Prims { uint bvh_prims[]; };
+layout(set = 0, binding = 6, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = 7, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = 8, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = 9, std430) readonly buffer StrandMat { uint strand_material[]; };
+layout(set = 0, binding = 10, std430) readonly buffer HairMaterials { GpuHairMaterial hair_materials[]; };
+layout(set = 0, binding = 11, std430) buffer Accum { vec4 accum[]; };
+layout(set = 0, binding = 12, std430) buffer Depth { float accum_depth[]; };
+layout(push_constant) uniform Push {
+    uint triangle_count;  // prims below are triangles, the rest segments (prim - triangle_count)
+    uint n;               // samples per pixel per axis
+    uint row0;            // first sample row of this dispatch
+    uint rows;            // sample rows in this dispatch
+} pc;
+
+#include "intersect.glsl"
+#include "kajiya_kay.glsl"
+#include "strand_geometry.glsl"
+
+// Segments a shadow ray ignores: the shading point's own segment and its neighbours.
+uint g_skip_strand = 0xffffffffu;
+uint g_skip_segment = 0u;
+
+// Ray against segment s's cylinder (radius from the mean diameter of its ends). Returns (t, u, 0):
+// u in [0, 1] along the axis. Flat caps close the strand at its root and tip only; interior ends are
+// open, where the neighbouring segment continues the strand.
+vec3 segment_hit(uint s, vec3 o, vec3 d) {
+    uvec2 seg = segments[s];
+    if ((seg.y & FF_SEG_STRAND_MASK) == g_skip_strand && s + 1u >= g_skip_segment && s <= g_skip_segment + 1u)
+        return vec3(-1.0);
+    vec4 a = points[seg.x], b = points[seg.x + 1u];
+    vec3 ax = b.xyz - a.xyz;
+    float len = length(ax);
+    if (!(len > 0.0)) return vec3(-1.0);
+    ax /= len;
+    float r = 0.25 * (a.w + b.w);
+    vec3 oc = o - a.xyz;
+    float od = dot(oc, ax), dd = dot(d, ax);
+    vec3 op = oc - od * ax, dp = d - dd * ax;
+    float A = dot(dp, dp), B = dot(op, dp), C = dot(op, op) - r * r;
+    float best = -1.0, bu = 0.0;
+    float disc = B * B - A * C;
+    if (A > 0.0 && disc >= 0.0) {
+        float t = (-B - sqrt(disc)) / A;
+        float ax_t = od + t * dd;
+        if (t > 0.0 && ax_t >= 0.0 && ax_t <= len) {
+            best = t;
+            bu = ax_t / len;
+        }
+    }
+    // End caps (discs) where the strand ends.
+    if (abs(dd) > 0.0) {
+        if ((seg.y & FF_SEG_ROOT) != 0u) {
+            float t = -od / dd;
+            vec3 q = oc + t * d;
+            if (t > 0.0 && (best < 0.0 || t < best) && dot(q, q) <= r * r) {
+                best = t;
+                bu = 0.0;
+            }
+        }
+        if ((seg.y & FF_SEG_TIP) != 0u) {
+            float t = (len - od) / dd;
+            vec3 q = oc + t * d - len * ax;
+            if (t > 0.0 && (best < 0.0 || t < best) && dot(q, q) <= r * r) {
+                best = t;
+                bu = 1.0;
+            }
+        }
+    }
+    return vec3(best, bu, 0.0);
+}
+
+#define FF_BVH_CUSTOM_LEAF
+vec3 bvh_leaf_hit(uint prim, vec3 o, vec3 d) {
+    if (prim < pc.triangle_count)
+        return intersect_triangle(o, d, tri_pos[3u * prim].xyz, tri_pos[3u * prim + 1u].xyz, tri_pos[3u * prim + 2u].xyz);
+    return segment_hit(prim - pc.triangle_count, o, d);
+}
+#include "bvh.glsl"
+
+uint hash(uint x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+float rand01(inout uint state) {
+    state = hash(state + 0x9e3779b9u);
+    return float(state >> 8) * (1.0 / 16777216.0);
+}
+
+// Exact visibility of light L from p (0 or 1); spot lights also need p inside the cone.
+float visibility(GpuLight L, vec3 p, out vec3 l) {
+    bool spot = uint(L.origin.w) == FF_LIGHT_SPOT;
+    float tmax = 1e30;
+    if (spot) {
+        vec3 v = L.origin.xyz - p;
+        tmax = length(v);
+        l = v / tmax;
+        if (dot(-l, L.direction.xyz) < L.direction.w) return 0.0;
+    } else {
+        l = -L.direction.xyz;
+    }
+    Hit h = bvh_trace(p, l, 0.0, tmax, true);
+    return h.t < 0.0 ? 1.0 : 0.0;
+}
+
+void main() {
+    uvec2 px = gl_GlobalInvocationID.xy;
+    GpuCamera cam = frame.camera;
+    if (px.x >= cam.size.x || px.y >= cam.size.y) return;
+    uint pix = px.y * cam.size.x + px.x;
+    vec4 sum = vec4(0.0);
+    float nearest = accum_depth[pix];
+    for (uint j = pc.row0; j < pc.row0 + pc.rows && j < pc.n; ++j) {
+        for (uint i = 0u; i < pc.n; ++i) {
+            uint rng = hash(pix * 0x632be5abu + hash(j * pc.n + i));
+            vec2 sub = (vec2(i, j) + vec2(rand01(rng), rand01(rng))) / float(pc.n);
+            vec3 d = camera_ray(cam, vec2(px) + sub);
+            vec3 o = cam.eye.xyz;
+            float travelled = 0.0;
+            // Up to 16 transparent strand crossings per sample.
+            for (int pass = 0; pass < 16; ++pass) {
+                g_skip_strand = 0xffffffffu;
+                Hit h = bvh_trace(o, d, 0.0, 1e30, false);
+                if (h.t < 0.0) break;
+                float t_total = travelled + h.t;
+                vec3 p = o + h.t * d;
+                if (h.prim < pc.triangle_count) {
+                    uint b = 3u * h.prim;
+                    vec3 nrm = normalize((1.0 - h.uv.x - h.uv.y) * tri_nrm[b].xyz + h.uv.x * tri_nrm[b + 1u].xyz +
+                                         h.uv.y * tri_nrm[b + 2u].xyz);
+                    if (dot(nrm, d) > 0.0) nrm = -nrm;
+                    vec3 albedo = materials[uint(tri_pos[b].w)].albedo.rgb;
+                    vec3 c = frame.ambient.rgb * albedo;
+                    vec3 q = p + nrm * (1e-4 * (1.0 + length(p)));
+                    for (uint li = 0u; li < frame.counts.x; ++li) {
+                        vec3 l;
+                        float v = visibility(frame.lights[li], q, l);
+                        float ndl = dot(nrm, l);
+                        if (v > 0.0 && ndl > 0.0) c += frame.lights[li].radiance.rgb * albedo * ndl;
+                    }
+                    sum += vec4(c, 1.0);
+                    nearest = min(nearest, t_total);
+                    break;
+                }
+                uint s = h.prim - pc.triangle_count;
+                uvec2 seg = segments[s];
+                float u = h.uv.x;
+                vec4 c0 = colors[seg.x], c1 = colors[seg.x + 1u];
+                if (rand01(rng) >= mix(c0.a, c1.a, u)) {  // passes through a transparent strand
+                    o = p + d * 1e-5 * (1.0 + t_total);
+                    travelled = t_total;
+                    continue;
+                }
+                vec3 a = points[seg.x].xyz, bpt = points[seg.x + 1u].xyz;
+                vec3 t = normalize(bpt - a);
+                vec3 tan0, tan1;
+                segment_tangents(seg, t, tan0, tan1);
+                vec3 tt = normalize(mix(tan0, tan1, u));
+                vec3 axis_p = mix(a, bpt, u);
+                GpuHairMaterial m = hair_materials[strand_material[seg.y & FF_SEG_STRAND_MASK]];
+                vec3 kd = mix(c0.rgb, c1.rgb, u);
+                vec3 e = normalize(cam.eye.xyz - axis_p);
+                vec3 c = m.ambient.rgb;
+                g_skip_strand = seg.y & FF_SEG_STRAND_MASK;
+                g_skip_segment = s;
+                for (uint li = 0u; li < frame.counts.x; ++li) {
+                    vec3 l;
+                    float v = visibility(frame.lights[li], axis_p, l);
+                    if (v > 0.0)
+                        c += frame.lights[li].radiance.rgb * kajiya_kay(tt, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);
+                }
+                sum += vec4(c, 1.0);
+                nearest = min(nearest, t_total);
+                break;
+            }
+        }
+    }
+    accum[pix] += sum;
+    accum_depth[pix] = nearest;
+}

@@ -1,0 +1,294 @@
+// Command-line tests: the real filiform-render binary on bad and good input.
+// A bad input must exit non-zero with exactly one stderr line containing "error" that names the file (where
+// there is one) and the offending field, and must leave nothing in the output folder: no image, no temporary.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/image_io.h"
+
+namespace ff {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path binary() {
+    if (const char* d = std::getenv("FF_BIN_DIR")) return fs::path(d) / "apps" / "filiform-render";
+    // Without ctest: the build folder is the parent of this test binary's folder.
+    return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "apps" / "filiform-render";
+}
+
+// Shell-quoted path (built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive).
+std::string quoted(const fs::path& p) {
+    std::string s(1, '\'');
+    s += p.string();
+    s += '\'';
+    return s;
+}
+
+struct CliRun {
+    int status = -1;
+    std::string err;
+    std::vector<std::string> error_lines;  // stderr lines containing "error"
+};
+
+std::string read_text(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+void write_text(const fs::path& p, const std::string& s) {
+    std::ofstream f(p, std::ios::binary);
+    f << s;
+}
+
+void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
+    std::ofstream f(p, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+// Each test gets its own folder: inputs in in/, the output image goes to out/, which must stay empty on failure.
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() / ("filiform-cli-" + std::to_string(getpid()) + "-" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(in());
+        fs::create_directories(out());
+    }
+    void TearDown() override {
+        if (!HasFailure()) fs::remove_all(dir_);
+    }
+    fs::path in() const { return dir_ / "in"; }
+    fs::path out() const { return dir_ / "out"; }
+
+    CliRun run(const std::string& args) {
+        CliRun r;
+        fs::path err = dir_ / "stderr.txt";
+        std::string cmd = quoted(binary());
+        cmd += ' ';
+        cmd += args;
+        cmd += " 2> ";
+        cmd += quoted(err);
+        cmd += " > /dev/null";
+        int s = std::system(cmd.c_str());
+        r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + (WIFSIGNALED(s) ? WTERMSIG(s) : 0);
+        r.err = read_text(err);
+        std::istringstream ls(r.err);
+        for (std::string line; std::getline(ls, line);)
+            if (line.find("error") != std::string::npos) r.error_lines.push_back(line);
+        return r;
+    }
+
+    // A bad input: non-zero status, one error line naming every `names` substring, nothing written.
+    void expect_rejected(const std::string& args, std::initializer_list<std::string> names) {
+        CliRun r = run(args + " -q --shadow-res 256 --width 32 --height 24 -o " + quoted(out() / "image.png"));
+        EXPECT_NE(r.status, 0) << args;
+        EXPECT_LT(r.status, 128) << "killed by a signal: " << args << "\n" << r.err;
+        ASSERT_EQ(r.error_lines.size(), 1u) << "stderr:\n" << r.err;
+        for (auto& n : names) EXPECT_NE(r.error_lines[0].find(n), std::string::npos) << "'" << n << "' in: " << r.err;
+        std::vector<std::string> left;
+        for (auto& e : fs::directory_iterator(out())) left.push_back(e.path().filename().string());
+        EXPECT_TRUE(left.empty()) << "left in the output folder: " << (left.empty() ? "" : left[0]);
+    }
+
+    // A scene file in in/ with the given JSON; returns its quoted path for the command line.
+    std::string scene(const std::string& json, const std::string& name = "scene.json") {
+        write_text(in() / name, json);
+        return quoted(in() / name);
+    }
+
+    fs::path dir_;
+};
+
+// --- .hair files, written byte by byte (layout in engine/scene/hair_file.h) ---
+
+struct HairBytes {
+    std::vector<uint8_t> b;
+    void u32(uint32_t v) { for (int i = 0; i < 4; ++i) b.push_back(uint8_t(v >> (8 * i))); }
+    void u16(uint16_t v) { b.push_back(uint8_t(v)); b.push_back(uint8_t(v >> 8)); }
+    void f32(float f) {
+        uint32_t v;
+        std::memcpy(&v, &f, 4);
+        u32(v);
+    }
+};
+
+constexpr uint32_t flag_segments = 1, flag_points = 2;
+
+// Header for `hairs` hairs and `points` points with the given flags; default_segments 2.
+HairBytes hair_header(uint32_t hairs, uint32_t points, uint32_t flags) {
+    HairBytes h;
+    for (char c : {'H', 'A', 'I', 'R'}) h.b.push_back(uint8_t(c));
+    h.u32(hairs);
+    h.u32(points);
+    h.u32(flags);
+    h.u32(2);          // default_segments
+    h.f32(0.01f);      // default_thickness
+    h.f32(0.0f);       // default_transparency
+    for (int i = 0; i < 3; ++i) h.f32(0.5f);  // default_color
+    h.b.resize(128, 0);  // info
+    return h;
+}
+
+// A valid file: 2 hairs of 2 segments (3 points each) along +Y.
+HairBytes valid_hair() {
+    HairBytes h = hair_header(2, 6, flag_points);
+    for (int s = 0; s < 2; ++s)
+        for (int p = 0; p < 3; ++p) {
+            h.f32(0.1f * float(s));
+            h.f32(1.0f + 0.1f * float(p));
+            h.f32(0.0f);
+        }
+    return h;
+}
+
+std::string hair_scene(const std::string& file) {
+    return R"({"hair": [{"file": ")" + file + R"(", "thickness": 0.01}]})";
+}
+
+// --- scene file errors ---
+
+TEST_F(Cli, MissingSceneFile) { expect_rejected(quoted(in() / "nope.json"), {"nope.json"}); }
+
+TEST_F(Cli, MalformedJson) { expect_rejected(scene("{\"camera\": {\"fov_y\": 40,\n"), {"scene.json", "JSON"}); }
+
+TEST_F(Cli, WrongType) {
+    expect_rejected(scene(R"({"camera": {"fov_y": "wide"}})"), {"scene.json", "camera.fov_y"});
+}
+
+TEST_F(Cli, HugeNumber) {
+    expect_rejected(scene(R"({"camera": {"fov_y": 1e400}})"), {"scene.json", "camera.fov_y"});
+}
+
+TEST_F(Cli, NanNumber) {
+    // JSON has no NaN literal: a parser that accepted one would have to reject it as a value.
+    expect_rejected(scene(R"({"camera": {"fov_y": NaN}})"), {"scene.json"});
+}
+
+// --- .hair errors ---
+
+TEST_F(Cli, HairTruncated) {
+    HairBytes h = valid_hair();
+    h.b.resize(h.b.size() - 7);
+    write_bytes(in() / "cut.hair", h.b);
+    expect_rejected(scene(hair_scene("cut.hair")), {"cut.hair", "size"});
+}
+
+TEST_F(Cli, HairCountsDoNotMatchSize) {
+    // The header claims 4 hairs (12 points) but the file holds the arrays of 2.
+    HairBytes h = valid_hair();
+    HairBytes head = hair_header(4, 12, flag_points);
+    std::copy(head.b.begin(), head.b.end(), h.b.begin());
+    write_bytes(in() / "counts.hair", h.b);
+    expect_rejected(scene(hair_scene("counts.hair")), {"counts.hair", "size"});
+}
+
+TEST_F(Cli, HairSegmentsOverrunPoints) {
+    // Segments array (2 hairs of 2 and 5 segments = 9 points) against 6 points.
+    HairBytes h = hair_header(2, 6, flag_points | flag_segments);
+    h.u16(2);
+    h.u16(5);
+    for (int i = 0; i < 18; ++i) h.f32(0.1f * float(i));
+    write_bytes(in() / "overrun.hair", h.b);
+    expect_rejected(scene(hair_scene("overrun.hair")), {"overrun.hair", "segments"});
+}
+
+TEST_F(Cli, HairNanPoint) {
+    HairBytes h = valid_hair();
+    float nan = std::nanf("");
+    std::memcpy(h.b.data() + 128 + 12 * 4 + 4, &nan, 4);  // points[4].y
+    write_bytes(in() / "nan.hair", h.b);
+    expect_rejected(scene(hair_scene("nan.hair")), {"nan.hair", "points[4]"});
+}
+
+// --- glTF errors ---
+
+TEST_F(Cli, GltfWithoutTriangles) {
+    std::vector<uint8_t> bin;
+    for (float f : {0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f}) {
+        uint8_t b[4];
+        std::memcpy(b, &f, 4);
+        bin.insert(bin.end(), b, b + 4);
+    }
+    write_bytes(in() / "points.bin", bin);
+    write_text(in() / "points.gltf", R"({
+  "asset": {"version": "2.0"},
+  "buffers": [{"byteLength": 36, "uri": "points.bin"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 0]}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
+  "nodes": [{"mesh": 0}],
+  "scenes": [{"nodes": [0]}],
+  "scene": 0
+})");
+    expect_rejected(scene(R"({"meshes": [{"file": "points.gltf"}]})"), {"points.gltf", "triangle"});
+}
+
+TEST_F(Cli, GltfMissing) {
+    expect_rejected(scene(R"({"meshes": [{"file": "absent.gltf"}]})"), {"absent.gltf"});
+}
+
+// --- command-line errors ---
+
+TEST_F(Cli, ResolutionOverDeviceLimit) {
+    // The later --width wins over expect_rejected's own.
+    CliRun r = run("-q --shadow-res 256 --height 24 --width 100000 -o " + quoted(out() / "image.png"));
+    EXPECT_NE(r.status, 0);
+    ASSERT_EQ(r.error_lines.size(), 1u) << r.err;
+    EXPECT_NE(r.error_lines[0].find("width"), std::string::npos) << r.err;
+    EXPECT_NE(r.error_lines[0].find("100000"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(out()));
+}
+
+TEST_F(Cli, UnknownOption) { expect_rejected("--frobnicate", {"--frobnicate"}); }
+
+// --- good runs ---
+
+TEST_F(Cli, DefaultScenePng) {
+    fs::path png = out() / "default.png";
+    CliRun r = run("-q --width 64 --height 48 --shadow-res 256 -o " + quoted(png));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.error_lines.empty()) << r.err;
+    auto img = read_frame(png);
+    ASSERT_TRUE(img.has_value()) << img.error().message;
+    EXPECT_EQ(img->width, 64u);
+    EXPECT_EQ(img->height, 48u);
+    EXPECT_TRUE(img->depth.empty());
+    // Only the image: the temporary it was written under is gone.
+    size_t n = 0;
+    for ([[maybe_unused]] auto& e : fs::directory_iterator(out())) ++n;
+    EXPECT_EQ(n, 1u);
+}
+
+TEST_F(Cli, DefaultSceneExrHasDepth) {
+    fs::path exr = out() / "default.exr";
+    CliRun r = run("-q --width 64 --height 48 --shadow-res 256 -o " + quoted(exr));
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto img = read_frame(exr);
+    ASSERT_TRUE(img.has_value()) << img.error().message;
+    EXPECT_EQ(img->width, 64u);
+    EXPECT_EQ(img->height, 48u);
+    ASSERT_EQ(img->depth.size(), 64u * 48u);
+    // The default scene has a ground plane: some pixels hit something at a finite distance.
+    size_t finite = 0;
+    for (float d : img->depth) finite += std::isfinite(d) && d > 0.0f;
+    EXPECT_GT(finite, 0u);
+}
+
+}  // namespace
+}  // namespace ff
