@@ -22,8 +22,10 @@ static const char* usage =
     "  --surfaces MODE          rayquery | bvh | auto (default auto: ray queries when the device has them)\n"
     "  --shadow-res N           shadow-buffer resolution (default 2048)\n"
     "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
-    "  --method blend|raytrace  the seed method (default), or the brute-force reference: everything ray\n"
-    "                           traced, strands as cylinders, exact shadows\n"
+    "  --method M               blend (the seed method, default; a k-buffer with a small --max-per-pixel),\n"
+    "                           unsorted (blending in submission order), zbuffer (aliased opaque lines),\n"
+    "                           wboit (weighted blended OIT), raytrace (the brute-force reference:\n"
+    "                           everything ray traced, strands as cylinders, exact shadows)\n"
     "  --spp N                  reference samples per pixel, a square: 1, 4, 16, ... 1024 (default 16)\n"
     "  --surface-spp N          blend method: surface samples per pixel per axis (default 1)\n"
     "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32, at most 128)\n"
@@ -150,8 +152,11 @@ int main(int argc, char** argv) {
             const char* v = value();
             std::string m = v ? v : "";
             if (m == "blend") settings.method = Method::blend;
+            else if (m == "unsorted") settings.method = Method::unsorted;
+            else if (m == "zbuffer") settings.method = Method::zbuffer;
+            else if (m == "wboit") settings.method = Method::wboit;
             else if (m == "raytrace") settings.method = Method::raytrace;
-            else return bad("--method: expects blend or raytrace, got '" + m + "'");
+            else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got '" + m + "'");
         } else if (a == "--max-per-pixel") {
             if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
         } else if (a == "--fragment-budget") {

@@ -28,6 +28,7 @@ layout(push_constant) uniform Push {
     uint band_y1;
     uint capacity;  // node pool size: a list longer than that is corrupt, stop walking it
     uint stats_offset;
+    uint method;  // FF_HAIR_*
 } pc;
 
 void main() {
@@ -43,6 +44,31 @@ void main() {
     [[unroll]] for (uint i = 0u; i < K; ++i) {
         depth[i] = INF;
         data[i] = uvec2(0u);
+    }
+    vec4 bg = frame.background;
+    if (pc.method == FF_HAIR_WBOIT) {
+        // Weighted blended OIT: colours averaged with depth weights, coverage exact.
+        vec3 acc = vec3(0.0);
+        float wsum = 0.0, trans = 1.0, near_d = INF;
+        uint n = 0u;
+        for (uint node = heads[pix]; node != FF_NIL; node = nodes[node].next) {
+            if (node >= pc.capacity || n >= pc.capacity) break;
+            GpuFragment f = nodes[node];
+            n++;
+            vec4 I = vec4(unpackHalf2x16(f.rg), unpackHalf2x16(f.ba));
+            // McGuire & Bavoil's weight (their Eq. 9) on the distance along the ray.
+            float w = clamp(0.03 / (1e-5 + pow(f.depth / 200.0, 4.0)), 1e-2, 3e3);
+            acc += w * I.w * I.rgb;
+            wsum += w * I.w;
+            trans *= 1.0 - I.w;
+            near_d = min(near_d, f.depth);
+        }
+        vec4 P = surface_color[pix];
+        if (wsum > 0.0) P = trans * P + (1.0 - trans) * vec4(acc / wsum, 1.0);
+        if (n > 0u) atomicMax(stats[pc.stats_offset + FF_STAT_MAX_LIST], n);
+        out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
+        out_depth[pix] = min(surface_depth[pix], near_d);
+        return;
     }
     uint total = 0u;
     float tail_t = 1.0;       // transmittance of the merged tail
@@ -65,7 +91,7 @@ void main() {
             d = nearer ? td : d;
             v = nearer ? tv : v;
         }
-        if (d < INF) {
+        if (d < INF && pc.method != FF_HAIR_ZBUFFER) {  // the z-buffer keeps only the nearest
             vec4 E = vec4(unpackHalf2x16(v.x), unpackHalf2x16(v.y));
             tail_t *= 1.0 - E.w;
             tail_c += E.w * E.rgb;
@@ -86,7 +112,7 @@ void main() {
         }
     }
     if (total > 0u) atomicMax(stats[pc.stats_offset + FF_STAT_MAX_LIST], total);
-    vec4 bg = frame.background;
     out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
-    out_depth[pix] = min(surface_depth[pix], depth[0]);
+    // Unsorted keys are submission ranks, not distances.
+    out_depth[pix] = pc.method == FF_HAIR_UNSORTED ? surface_depth[pix] : min(surface_depth[pix], depth[0]);
 }

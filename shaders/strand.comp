@@ -30,6 +30,7 @@ layout(push_constant) uniform Push {
     uint band_y1;
     uint capacity;
     uint stats_offset;  // this band's FF_STAT_COUNT counters
+    uint method;        // FF_HAIR_*
 } pc;
 
 float shadow_texel(uint i) { return shadow_map[i]; }
@@ -121,7 +122,11 @@ void draw_segment(uint s) {
             float depth = 0.0, cov = 0.0, tt = 0.0;
             uint pix = uint(y) * cam.size.x + uint(x);
             if (abs(across) <= reach && along >= -reach && along <= slen + reach) {
-                float A = footprint_coverage(f, vec2(x, y));
+                // Aliased z-buffer hair: a pixel is covered, fully and opaquely, when its centre is
+                // within half a pixel of the centre line.
+                float A = pc.method == FF_HAIR_ZBUFFER
+                              ? ((abs(across) <= 0.5 && along >= 0.0 && along < slen) ? 1.0 : 0.0)
+                              : footprint_coverage(f, vec2(x, y));
                 if (A > 0.0) {
                     // Screen parameter -> segment parameter (perspective-correct), then the
                     // distance along this pixel's primary ray.
@@ -131,7 +136,7 @@ void draw_segment(uint s) {
                     if (depth >= surface_depth[pix]) {
                         culled++;
                     } else {
-                        cov = A * mix(c0.a, c1.a, tt);
+                        cov = pc.method == FF_HAIR_ZBUFFER ? 1.0 : A * mix(c0.a, c1.a, tt);
                         emit = cov > 0.0;
                     }
                 }
@@ -152,7 +157,10 @@ void draw_segment(uint s) {
             }
             vec3 I = mix(I0, I1, tt);
             uint prev = atomicExchange(heads[pix], node);
-            nodes[node] = GpuFragment(depth, packHalf2x16(I.rg), packHalf2x16(vec2(I.b, cov)), prev);
+            // Unsorted blending sorts by submission instead of depth: later segments have smaller keys
+            // and so are blended later, on top.
+            float key = pc.method == FF_HAIR_UNSORTED ? float(pc.segment_count - s) : depth;
+            nodes[node] = GpuFragment(key, packHalf2x16(I.rg), packHalf2x16(vec2(I.b, cov)), prev);
         }
     }
     if (culled > 0u) atomicAdd(stats[pc.stats_offset + FF_STAT_DEPTH_CULLED], culled);

@@ -65,7 +65,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->surface_ = std::move(surface);
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
     r->strands_ = std::move(strands);
-    FF_TRY(resolve, ResolvePass::create(ctx, settings.max_per_pixel));
+    FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
     r->resolve_ = std::move(resolve);
     FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
     r->timer_ = std::move(timer);
@@ -90,16 +90,27 @@ void Renderer::set_camera(const CameraDesc& camera) {
     scene_.camera = camera;
 }
 
+uint32_t Renderer::hair_method() const {
+    switch (settings_.method) {
+        case Method::unsorted: return FF_HAIR_UNSORTED;
+        case Method::zbuffer: return FF_HAIR_ZBUFFER;
+        case Method::wboit: return FF_HAIR_WBOIT;
+        default: return FF_HAIR_BLEND;
+    }
+}
+
 void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
     const uint32_t h = scene_.camera.height;
     for (uint32_t b = 0; b < bands; ++b) {
         uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
         if (y0 == y1) continue;
         timer_.begin(cmd, "strands");
-        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_.composite, surface_depth_, y0, y1, b);
+        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_.composite, surface_depth_, y0, y1, b,
+                             hair_method());
         timer_.end(cmd);
         timer_.begin(cmd, "resolve");
-        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1, b);
+        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1, b,
+                             hair_method());
         timer_.end(cmd);
     }
 }

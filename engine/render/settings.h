@@ -10,9 +10,12 @@ namespace ff {
 
 enum class SurfacePath { automatic, rayquery, bvh };
 
-// How the frame is made: the seed method (shadow buffers + pixel blending), or the brute-force
+// How the hair is drawn. blend: the seed method (exact coverage, sorted back to front; with a small
+// max_per_pixel it is a k-buffer). unsorted: the same fragments blended in submission order.
+// zbuffer: aliased opaque one-pixel lines (Csuri 1979, Watanabe & Suenaga 1989). wboit: weighted
+// blended order-independent transparency (McGuire & Bavoil 2013). raytrace: the brute-force
 // reference (everything ray traced, strands as cylinders, supersampled, exact shadows).
-enum class Method { blend, raytrace };
+enum class Method { blend, unsorted, zbuffer, wboit, raytrace };
 
 struct RenderSettings {
     Method method = Method::blend;

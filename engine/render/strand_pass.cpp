@@ -34,7 +34,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
                              const vk::Buffer& shadow, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
-                             uint32_t stats_slot) {
+                             uint32_t stats_slot, uint32_t method) {
     FF_CHECK(stats_slot < max_bands && y0 < y1 && y1 <= height);
     VkDeviceSize row = VkDeviceSize(width) * sizeof(uint32_t);
     vkCmdFillBuffer(cmd, heads.handle, y0 * row, (y1 - y0) * row, FF_NIL);
@@ -44,7 +44,7 @@ void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const
         pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
                              {&scene.hair_materials}, {&shadow}, {&surface_depth}, {&heads}, {&nodes},
                              {&stats}});
-        uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, 0};
+        uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
         pipeline_.push(cmd, push, sizeof(push));
         uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
         vkCmdDispatch(cmd, groups, 1, 1);

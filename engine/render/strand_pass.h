@@ -17,7 +17,8 @@ public:
     // Clears the band's list heads and counters and builds its lists. stats_slot selects this band's
     // FF_STAT_COUNT counters in `stats`.
     void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
-                     const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot);
+                     const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
+                     uint32_t method);  // FF_HAIR_*
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     uint32_t capacity = 0;           // nodes

@@ -21,6 +21,13 @@ using uint = uint32_t;
 #define FF_LIGHT_DIRECTIONAL 0u
 #define FF_LIGHT_SPOT 1u
 
+// Hair methods (RenderSettings::method). The strand pass and the resolve run for all but the
+// reference; they differ in what a fragment's coverage is and how a pixel's list is combined.
+#define FF_HAIR_BLEND 0u     // the seed: exact coverage, sorted by depth, blended back to front
+#define FF_HAIR_UNSORTED 1u  // exact coverage, blended in submission order (no sorting)
+#define FF_HAIR_ZBUFFER 2u   // opaque one-pixel lines, nearest wins (no coverage, no blending)
+#define FF_HAIR_WBOIT 3u     // exact coverage, weighted blended OIT (McGuire & Bavoil 2013)
+
 // Surface paths.
 #define FF_SURFACES_BVH 0u
 #define FF_SURFACES_RAYQUERY 1u
