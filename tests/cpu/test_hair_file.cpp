@@ -293,11 +293,11 @@ TEST(HairFile, SizeMismatchTruncatedAndTrailing) {
     const std::vector<uint8_t> good = valid_raw().bytes();
     const size_t need = good.size();
     std::vector<uint8_t> shorter(good.begin(), good.end() - 1);
-    expect_error(shorter, "file size " + std::to_string(need - 1),
+    expect_error(shorter, "size: file size " + std::to_string(need - 1),
                  "does not match the " + std::to_string(need) + " bytes the header's arrays need");
     std::vector<uint8_t> longer = good;
     longer.push_back(0);
-    expect_error(longer, "file size " + std::to_string(need + 1),
+    expect_error(longer, "size: file size " + std::to_string(need + 1),
                  "does not match the " + std::to_string(need) + " bytes the header's arrays need");
 }
 
@@ -319,14 +319,14 @@ TEST(HairFile, HugeCountsAreRejectedBeforeAllocating) {
     s.hair_count = 0xffffffffu;
     s.point_count = 0xffffffffu;
     s.flags = 0x1f;
-    expect_error(s.bytes(), "file size 128", "does not match");
+    expect_error(s.bytes(), "size: file size 128", "does not match");
     // A lying point_count with a consistent-looking default segment count.
     RawHair t;
     t.hair_count = 0x7fffffffu;
     t.default_segments = 1;
     t.point_count = 0xfffffffeu;
     t.flags = 0x2;
-    expect_error(t.bytes(), "file size 128", "does not match");
+    expect_error(t.bytes(), "size: file size 128", "does not match");
 }
 
 TEST(HairFile, BadThickness) {
