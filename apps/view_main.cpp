@@ -277,7 +277,8 @@ Result<void> Viewer::init(LoadedScene scene) {
     info.ImageCount = std::max(swapchain_->image_count(), swapchain_->min_image_count());
     info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
     info.CheckVkResultFn = check_imgui_vk;
-    if (!ImGui_ImplVulkan_Init(&info, swapchain_->render_pass())) return fail("imgui: the Vulkan backend did not start");
+    if (!ImGui_ImplVulkan_Init(&info, swapchain_->render_pass()))
+        return fail("imgui: the Vulkan backend did not start");
     ctx_.run([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
     ImGui_ImplVulkan_DestroyFontUploadObjects();
     imgui_ready_ = true;
@@ -366,14 +367,23 @@ void Viewer::on_key(int key, int action, int mods) {
         case GLFW_KEY_H: if (!repeat) { settings_.hair = !settings_.hair; settings_changed(); } break;
         case GLFW_KEY_S: if (!repeat) { settings_.hair_shadows = !settings_.hair_shadows; settings_changed(); } break;
         case GLFW_KEY_LEFT_BRACKET:
-            if (settings_.shadow_res > 256) { settings_.shadow_res = std::max(256u, settings_.shadow_res / 2); settings_changed(); }
+            if (settings_.shadow_res > 256) {
+                settings_.shadow_res = std::max(256u, settings_.shadow_res / 2);
+                settings_changed();
+            }
             break;
         case GLFW_KEY_RIGHT_BRACKET:
-            if (settings_.shadow_res < 4096) { settings_.shadow_res = std::min(4096u, settings_.shadow_res * 2); settings_changed(); }
+            if (settings_.shadow_res < 4096) {
+                settings_.shadow_res = std::min(4096u, settings_.shadow_res * 2);
+                settings_changed();
+            }
             break;
         case GLFW_KEY_P: if (!repeat) { settings_.pcf = cycle(settings_.pcf, {1, 3, 5, 7}); settings_changed(); } break;
         case GLFW_KEY_K:
-            if (!repeat) { settings_.max_per_pixel = cycle(settings_.max_per_pixel, {8, 16, 32, 64}); settings_changed(); }
+            if (!repeat) {
+                settings_.max_per_pixel = cycle(settings_.max_per_pixel, {8, 16, 32, 64});
+                settings_changed();
+            }
             break;
         case GLFW_KEY_F12:
         case GLFW_KEY_C: if (!repeat) take_screenshot(); break;
@@ -401,6 +411,8 @@ void Viewer::set_status(std::string s, bool error) {
 // ---- frames ---------------------------------------------------------------------------------
 
 bool Viewer::sync_swapchain() {
+    // Some window systems keep reporting the old size while iconified; nothing is visible either way.
+    if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) return false;
     int w = 0, h = 0;
     glfwGetFramebufferSize(window_, &w, &h);
     if (w <= 0 || h <= 0) return false;
@@ -534,9 +546,15 @@ void Viewer::draw_panel() {
         // Controls: the same changes as the keys.
         bool rq = full_ ? full_->ray_query() : ctx_.has_ray_query;
         ImGui::BeginDisabled(!ctx_.has_ray_query);
-        if (ImGui::RadioButton("BVH", !rq) && rq) { settings_.surfaces = SurfacePath::bvh; settings_changed(); }
+        if (ImGui::RadioButton("BVH", !rq) && rq) {
+            settings_.surfaces = SurfacePath::bvh;
+            settings_changed();
+        }
         ImGui::SameLine();
-        if (ImGui::RadioButton("ray queries", rq) && !rq) { settings_.surfaces = SurfacePath::rayquery; settings_changed(); }
+        if (ImGui::RadioButton("ray queries", rq) && !rq) {
+            settings_.surfaces = SurfacePath::rayquery;
+            settings_changed();
+        }
         ImGui::EndDisabled();
         ImGui::SameLine();
         ImGui::TextDisabled("(B)");
@@ -600,8 +618,9 @@ void Viewer::update_title() {
     std::string title = "filiform-view: " + (opt_.scene_path.empty() ? std::string("default scene") : opt_.scene_path);
     if (last_full_version_ != ~0ull) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "  %ux%u %.0f ms, %llu fragments", last_full_stats_.width,
-                      last_full_stats_.height, last_full_stats_.wall_ms, (unsigned long long)last_full_stats_.fragments);
+        const FrameStats& s = last_full_stats_;
+        std::snprintf(buf, sizeof buf, "  %ux%u %.0f ms, %llu fragments", s.width, s.height, s.wall_ms,
+                      (unsigned long long)s.fragments);
         title += buf;
     }
     if (!scene_error_.empty()) title += "  [scene error: " + scene_error_ + "]";
@@ -762,7 +781,8 @@ int Viewer::run_scripted() {
     if (!opt_.screenshot.empty()) {
         auto ok = write_frame(opt_.screenshot, last_full_);
         if (!ok) return error(ok.error().message);
-        if (!opt_.quiet) std::fprintf(stderr, "wrote %s (%ux%u)\n", opt_.screenshot.c_str(), last_full_.width, last_full_.height);
+        if (!opt_.quiet)
+            std::fprintf(stderr, "wrote %s (%ux%u)\n", opt_.screenshot.c_str(), last_full_.width, last_full_.height);
     }
     if (ctx_.validation_messages() > 0) {
         std::fprintf(stderr, "filiform-view: %u validation message(s)\n", ctx_.validation_messages());
@@ -875,7 +895,8 @@ int main(int argc, char** argv) {
     auto ctx = vk::Context::create(copts);
     if (!ctx) return error(ctx.error().message);
 
-    if (!opt.quiet) std::fprintf(stderr, "scene: %s\n", opt.scene_path.empty() ? "built-in default" : opt.scene_path.c_str());
+    if (!opt.quiet)
+        std::fprintf(stderr, "scene: %s\n", opt.scene_path.empty() ? "built-in default" : opt.scene_path.c_str());
     auto scene = load_scene(**ctx, opt.scene_path, opt.quiet);
     if (!scene) return error(scene.error().message);
 

@@ -187,7 +187,8 @@ Result<void> Swapchain::recreate(VkExtent2D extent) {
     return {};
 }
 
-Result<Swapchain::Status> Swapchain::present(const uint8_t* pixels, const std::function<void(VkCommandBuffer)>& overlay) {
+Result<Swapchain::Status> Swapchain::present(const uint8_t* pixels,
+                                             const std::function<void(VkCommandBuffer)>& overlay) {
     VkDevice dev = ctx_->device;
     FF_VK(vkWaitForFences(dev, 1, &fence_, VK_TRUE, UINT64_MAX));
     uint32_t index = 0;
