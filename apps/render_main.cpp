@@ -1,6 +1,7 @@
 // filiform-render: renders a scene file (or the built-in default scene) headless to PNG or EXR.
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -30,7 +31,10 @@ static const char* usage =
     "  --surface-spp N          blend method: surface samples per pixel per axis (default 1)\n"
     "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32, at most 128)\n"
     "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
-    "  --hair-shadows on|off    hair in the composite shadow buffers (default on)\n"
+    "  --hair-shadows MODE      binary (the seed's composite buffer, default: hair is an opaque occluder),\n"
+    "                           dom (deep opacity maps: fractional hair shadows) or none\n"
+    "  --dom-layers N           deep opacity layers (default 4)\n"
+    "  --dom-spacing S          deep opacity layer spacing, world units (default: hair bounds diagonal / 2N)\n"
     "  --no-hair                render the hairless scene only\n"
     "  --frames N               render N frames; N > 1 reports per-pass medians of frames 2..N\n"
     "  --stats FILE             write per-pass GPU milliseconds and counts as JSON\n"
@@ -166,8 +170,19 @@ int main(int argc, char** argv) {
         } else if (a == "--hair-shadows") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--hair-shadows: expects on or off");
-            settings.hair_shadows = m == "on";
+            if (m == "dom") settings.hair_shadow_mode = HairShadowMode::dom;
+            else if (m == "binary") settings.hair_shadow_mode = HairShadowMode::binary;
+            else if (m != "none" && m != "off" && m != "on")
+                return bad("--hair-shadows: expects dom, binary or none, got '" + m + "'");
+            settings.hair_shadows = m != "none" && m != "off";
+        } else if (a == "--dom-layers") {
+            if (!uint_opt(settings.dom_layers)) return bad("--dom-layers: expects a positive integer");
+        } else if (a == "--dom-spacing") {
+            const char* v = value();
+            char* end = nullptr;
+            float f = v ? std::strtof(v, &end) : 0.0f;
+            if (!v || *end || !(f > 0.0f) || !std::isfinite(f)) return bad("--dom-spacing: expects a positive number (world units)");
+            settings.dom_spacing = f;
         } else if (a == "--no-hair") {
             settings.hair = false;
         } else if (a == "--frames") {

@@ -24,6 +24,8 @@ layout(set = 0, binding = 7, std430) readonly buffer SurfDepth { float surface_d
 layout(set = 0, binding = 8, std430) buffer Heads { uint heads[]; };
 layout(set = 0, binding = 9, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
 layout(set = 0, binding = 10, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = 11, std430) readonly buffer HairDepth { uint hair_depth[]; };
+layout(set = 0, binding = 12, std430) readonly buffer Opacity { uint dom[]; };
 layout(push_constant) uniform Push {
     uint segment_count;
     uint band_y0;
@@ -34,6 +36,9 @@ layout(push_constant) uniform Push {
 } pc;
 
 float shadow_texel(uint i) { return shadow_map[i]; }
+uint hair_nearest_bits(uint i) { return hair_depth[i]; }
+uint dom_sigma(uint i) { return dom[i]; }
+#define FF_DOM_LOOKUP
 #include "strand_geometry.glsl"
 #include "hair_shading.glsl"
 

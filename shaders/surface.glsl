@@ -17,14 +17,19 @@ layout(set = 0, binding = 5, std430) readonly buffer Prims { uint bvh_prims[]; }
 layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
 layout(set = 0, binding = 7, std430) writeonly buffer OutColor { vec4 out_color[]; };
 layout(set = 0, binding = 8, std430) writeonly buffer OutDepth { float out_depth[]; };
+layout(set = 0, binding = 9, std430) readonly buffer HairDepth { uint hair_depth[]; };
+layout(set = 0, binding = 10, std430) readonly buffer Opacity { uint dom[]; };
 
 float shadow_texel(uint i) { return shadow_map[i]; }
+uint hair_nearest_bits(uint i) { return hair_depth[i]; }
+uint dom_sigma(uint i) { return dom[i]; }
+#define FF_DOM_LOOKUP
 #include "shadow.glsl"
 #include "bvh.glsl"
 
 #ifdef FF_RAYQUERY
 #extension GL_EXT_ray_query : require
-layout(set = 0, binding = 9) uniform accelerationStructureEXT tlas;
+layout(set = 0, binding = 11) uniform accelerationStructureEXT tlas;
 
 Hit trace(vec3 o, vec3 d) {
     rayQueryEXT q;
@@ -63,6 +68,7 @@ vec3 shade_surface(vec3 p, vec3 n, vec3 albedo) {
         vec3 q = p + n * (frame.bias.x * texel * sqrt(max(0.0, 1.0 - ndl * ndl)));
         float bias = frame.bias.y * texel / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, q, bias, frame.counts.z);
+        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) s *= dom_transmittance(L, i, q, bias, frame.counts.z);
         c += s * L.radiance.rgb * albedo * ndl;
     }
     return c;

@@ -66,7 +66,8 @@ gpu::GpuLight make_light(const LightDesc& l, const Bounds& bounds_in, uint32_t r
     return g;
 }
 
-gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const RenderSettings& s, uint32_t surface_path) {
+gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds& hair_bounds, const RenderSettings& s,
+                         uint32_t surface_path) {
     gpu::GpuFrame f{};
     f.camera = make_camera(scene.camera);
     f.ambient = glm::vec4(scene.ambient, 0.0f);
@@ -74,8 +75,17 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const RenderS
     uint32_t n = uint32_t(std::min<size_t>(scene.lights.size(), FF_MAX_LIGHTS));
     f.counts = glm::uvec4(n, surface_path, std::max(s.pcf, 1u), std::max(s.surface_spp, 1u));
     f.bias = glm::vec4(s.mesh_normal_offset, s.mesh_depth_bias, s.hair_depth_bias, 0.0f);
-    for (uint32_t i = 0; i < n; ++i)
+    uint32_t mode = !s.hair_shadows ? FF_HAIR_SHADOWS_NONE
+                    : s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
+                                                                : FF_HAIR_SHADOWS_BINARY;
+    f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), 0, 0);
+    float spacing = s.dom_spacing;
+    if (!(spacing > 0.0f))
+        spacing = hair_bounds.empty() ? 1.0f : std::max(glm::length(hair_bounds.extent()), 1e-6f) / (2.0f * float(f.shadow_mode.y));
+    for (uint32_t i = 0; i < n; ++i) {
         f.lights[i] = make_light(scene.lights[i], bounds, s.shadow_res, i * s.shadow_res * s.shadow_res);
+        f.lights[i].depth.w = spacing / (f.lights[i].depth.y - f.lights[i].depth.x);
+    }
     return f;
 }
 

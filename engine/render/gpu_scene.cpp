@@ -153,6 +153,7 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     const StrandSet& st = geo.strands;
     std::vector<glm::vec4> points(st.point_count()), colors(st.point_count());
     for (size_t i = 0; i < st.point_count(); ++i) {
+        s.hair_bounds.grow(st.points[i]);
         points[i] = glm::vec4(st.points[i], st.thickness[i]);
         colors[i] = glm::vec4(st.color[i], 1.0f - st.transparency[i]);
     }

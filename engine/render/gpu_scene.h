@@ -41,6 +41,7 @@ struct GpuScene {
     std::vector<glm::uvec2> cpu_segments;
     std::vector<glm::vec4> cpu_points;
     Bounds bounds;
+    Bounds hair_bounds;
     double bvh_build_ms = 0.0, accel_build_ms = 0.0;
 };
 

@@ -48,6 +48,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
                     std::to_string(FF_MAX_LIGHTS) + " are supported");
     if (settings.pcf < 1 || settings.pcf > 15) return fail("pcf: kernel size must be in 1..15");
     if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
+    if (settings.dom_layers < 1 || settings.dom_layers > FF_DOM_MAX_LAYERS)
+        return fail("dom-layers: must be in 1.." + std::to_string(FF_DOM_MAX_LAYERS));
     if (settings.max_per_pixel < 1 || settings.max_per_pixel > 128)
         return fail("max-per-pixel: must be in 1..128");
     {
@@ -59,7 +61,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     FF_TRY(rq, use_ray_query(ctx, settings));
     if (rq && !gpu->has_tlas) return fail("surfaces: the scene was uploaded without ray-query structures");
     r->gpu_ = std::move(gpu);
-    FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, uint32_t(std::max<size_t>(scene.lights.size(), 1))));
+    FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, uint32_t(std::max<size_t>(scene.lights.size(), 1)),
+                                      settings.hair_shadow_mode == HairShadowMode::dom ? settings.dom_layers : 0));
     r->shadow_ = std::move(shadow);
     FF_TRY(surface, SurfacePass::create(ctx, rq));
     r->surface_ = std::move(surface);
@@ -105,7 +108,7 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
         uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
         if (y0 == y1) continue;
         timer_.begin(cmd, "strands");
-        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_.composite, surface_depth_, y0, y1, b,
+        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_, surface_depth_, y0, y1, b,
                              hair_method());
         timer_.end(cmd);
         timer_.begin(cmd, "resolve");
@@ -123,7 +126,7 @@ Result<FrameImage> Renderer::render_reference(FrameStats* stats,
         FF_TRY(pass, RaytracePass::create(*ctx_, *gpu_, w, h));
         raytrace_ = std::move(pass);
     }
-    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, settings_, FF_SURFACES_BVH);
+    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, FF_SURFACES_BVH);
     std::memcpy(frame_.mapped, &f, sizeof(f));
     uint32_t n = uint32_t(std::lround(std::sqrt(double(settings_.raytrace_spp))));
     raytrace_->render(*ctx_, timer_, frame_, *gpu_, n, progress);
@@ -166,7 +169,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     if (settings_.method == Method::raytrace) return render_reference(stats, progress);
     auto t0 = std::chrono::steady_clock::now();
     const uint32_t w = scene_.camera.width, h = scene_.camera.height;
-    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
+    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
     std::memcpy(frame_.mapped, &f, sizeof(f));
 
     std::map<std::string, double> ms;
@@ -180,8 +183,11 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     ctx_->run([&](VkCommandBuffer cmd) {
         timer_.begin_frame(cmd);
         if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, *gpu_);
-        shadow_.record_hair(cmd, timer_, frame_, *gpu_, settings_.hair && settings_.hair_shadows);
-        surface_.record(cmd, timer_, frame_, *gpu_, shadow_.composite, surface_color_, surface_depth_, w, h);
+        shadow_.record_hair(cmd, timer_, frame_, *gpu_,
+                            !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
+                            : settings_.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
+                                                                               : FF_HAIR_SHADOWS_BINARY);
+        surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
         record_bands(cmd, bands_);
     });
     mesh_shadows_valid_ = true;

@@ -10,6 +10,11 @@ namespace ff {
 
 enum class SurfacePath { automatic, rayquery, bvh };
 
+// How hair shadows itself and the meshes (when hair_shadows is on): the seed's composite buffer
+// with a binary depth test (hair is an opaque occluder), or deep opacity maps (fractional: a hair
+// casts shadow in proportion to its coverage of the shadow texel and its opacity).
+enum class HairShadowMode { binary, dom };
+
 // How the hair is drawn. blend: the seed method (exact coverage, sorted back to front; with a small
 // max_per_pixel it is a k-buffer). unsorted: the same fragments blended in submission order.
 // zbuffer: aliased opaque one-pixel lines (Csuri 1979, Watanabe & Suenaga 1989). wboit: weighted
@@ -31,7 +36,10 @@ struct RenderSettings {
     float mesh_normal_offset = 1.5f;
     float mesh_depth_bias = 1.0f;
     float hair_depth_bias = 3.0f;
-    bool hair_shadows = true;        // hair drawn into the composite shadow buffers
+    bool hair_shadows = true;        // hair casts shadows (on meshes and on hair)
+    HairShadowMode hair_shadow_mode = HairShadowMode::binary;  // the seed method (README "Hair shadows")
+    uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
+    float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
     bool hair = true;                // draw the strands at all
     bool spatial_order = true;       // submit strands in Morton order (speed only; tests turn it off)
 };

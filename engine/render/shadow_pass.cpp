@@ -7,7 +7,7 @@
 
 namespace ff {
 
-Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t lights) {
+Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t lights, uint32_t dom_layers) {
     ShadowPass p;
     p.ctx_ = &ctx;
     p.res = res;
@@ -28,6 +28,16 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
     p.mesh_depth = std::move(mesh);
     p.hair_depth = std::move(hair);
     p.composite = std::move(comp);
+    // Deep opacity maps: without them a minimal placeholder keeps the bindings valid.
+    p.dom_layers = dom_layers;
+    uint64_t dom_bytes = dom_layers ? bytes * dom_layers : 16;
+    if (dom_bytes > range)
+        return fail("dom-layers: " + std::to_string(dom_layers) + " deep-opacity layers for " + std::to_string(lights) +
+                    " light(s) at " + std::to_string(res) + "^2 need " + std::to_string(dom_bytes >> 20) +
+                    " MiB, over the device's storage buffer limit of " + std::to_string(range >> 20) +
+                    " MiB; lower --shadow-res or --dom-layers");
+    FF_TRY(dom, vk::Buffer::create(ctx, dom_bytes, 0, vk::Memory::gpu, "deep opacity"));
+    p.opacity = std::move(dom);
     FF_TRY(img, vk::Image::create(ctx, res, res, VK_FORMAT_D32_SFLOAT,
                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                   VK_IMAGE_ASPECT_DEPTH_BIT, "shadow depth"));
@@ -37,8 +47,9 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
                                                sizeof(uint32_t), VK_FORMAT_D32_SFLOAT));
     FF_TRY(hair_pipe, vk::Pipeline::compute(ctx, "shadow_hair.comp",
                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            2 * sizeof(uint32_t)));
+                                            3 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
@@ -106,25 +117,43 @@ void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
 }
 
 void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                             bool draw_hair) {
+                             uint32_t mode) {
+    FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
+    const bool draw = mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0;
+    const uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+    auto dispatch_all = [&](uint32_t map_mode) {
+        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}, {&scene.colors}, {&opacity}});
+        for (uint32_t i = 0; i < lights; ++i) {
+            uint32_t push[3] = {i, scene.segment_count, map_mode};
+            hair_.push(cmd, push, sizeof(push));
+            vkCmdDispatch(cmd, groups, 1, 1);
+        }
+    };
     timer.begin(cmd, "shadow.hair");
     vkCmdFillBuffer(cmd, hair_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
-    vk::barrier(cmd);  // the clear lands before the atomicMin writes
-    if (draw_hair && scene.segment_count > 0) {
-        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}});
-        for (uint32_t i = 0; i < lights; ++i) {
-            uint32_t push[2] = {i, scene.segment_count};
-            hair_.push(cmd, push, sizeof(push));
-            vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
-        }
-        vk::barrier(cmd);  // the composite reads the finished hair maps
+    if (dom_layers > 0) vkCmdFillBuffer(cmd, opacity.handle, 0, VK_WHOLE_SIZE, 0);
+    vk::barrier(cmd);  // the clears land before the atomic writes
+    if (draw) {
+        dispatch_all(FF_HAIR_MAP_DEPTH);
+        vk::barrier(cmd);  // the opacity layers are counted from the finished nearest depths
     }
     timer.end(cmd);
+    if (draw && mode == FF_HAIR_SHADOWS_DOM) {
+        timer.begin(cmd, "shadow.opacity");
+        dispatch_all(FF_HAIR_MAP_OPACITY);
+        vk::barrier(cmd);  // surfaces and strands read the layers
+        timer.end(cmd);
+    }
     timer.begin(cmd, "shadow.composite");
-    uint32_t count = res * res * lights;
-    composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}});
-    composite_.push(cmd, count);
-    if (count > 0) vkCmdDispatch(cmd, std::min<uint32_t>((count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+    if (mode == FF_HAIR_SHADOWS_BINARY) {
+        uint32_t count = res * res * lights;
+        composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}});
+        composite_.push(cmd, count);
+        vkCmdDispatch(cmd, std::min<uint32_t>((count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+    } else {
+        VkBufferCopy all{0, 0, mesh_depth.size};
+        vkCmdCopyBuffer(cmd, mesh_depth.handle, composite.handle, 1, &all);
+    }
     vk::barrier(cmd);  // surfaces and strands read the composite
     timer.end(cmd);
 }

@@ -10,21 +10,26 @@ namespace ff {
 
 class ShadowPass {
 public:
-    static Result<ShadowPass> create(vk::Context& ctx, uint32_t res, uint32_t lights);
+    // dom_layers > 0 also allocates deep opacity maps with that many layers.
+    static Result<ShadowPass> create(vk::Context& ctx, uint32_t res, uint32_t lights, uint32_t dom_layers);
 
     // Hairless depth maps; only needed again when the meshes or lights change.
     void record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene);
-    // Hair depth maps and the composite (with draw_hair false the composite is the hairless map).
+    // Hair depth maps, deep opacity maps (mode FF_HAIR_SHADOWS_DOM) and the composite buffer. The
+    // composite holds hair only in the binary mode; otherwise it is the hairless map (with deep
+    // opacity maps the hair's shadow is the separate transmittance).
     void record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                     bool draw_hair);
+                     uint32_t mode);
 
     vk::Buffer mesh_depth, hair_depth, composite;
-    uint32_t res = 0, lights = 0;
+    vk::Buffer opacity;  // deep opacity layers: [light][layer][texel] optical depth (fixed point)
+    uint32_t res = 0, lights = 0, dom_layers = 0;
 
 private:
     vk::Context* ctx_ = nullptr;
     vk::Image depth_image_;
     vk::Pipeline mesh_, hair_, composite_;
+    uint32_t mode_ = 0;
 };
 
 }  // namespace ff

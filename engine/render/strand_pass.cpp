@@ -26,14 +26,14 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.nodes = std::move(n);
     p.stats = std::move(s);
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 10; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 12; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
     return p;
 }
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
-                             const vk::Buffer& shadow, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
+                             const ShadowPass& shadow, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
                              uint32_t stats_slot, uint32_t method) {
     FF_CHECK(stats_slot < max_bands && y0 < y1 && y1 <= height);
     VkDeviceSize row = VkDeviceSize(width) * sizeof(uint32_t);
@@ -42,8 +42,8 @@ void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const
     vk::barrier(cmd);  // cleared heads and counters before the appends
     if (scene.segment_count > 0) {
         pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
-                             {&scene.hair_materials}, {&shadow}, {&surface_depth}, {&heads}, {&nodes},
-                             {&stats}});
+                             {&scene.hair_materials}, {&shadow.composite}, {&surface_depth}, {&heads}, {&nodes},
+                             {&stats}, {&shadow.hair_depth}, {&shadow.opacity}});
         uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
         pipeline_.push(cmd, push, sizeof(push));
         uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);

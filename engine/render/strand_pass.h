@@ -7,6 +7,7 @@
 
 #include "render/gpu_scene.h"
 #include "render/settings.h"
+#include "render/shadow_pass.h"
 
 namespace ff {
 
@@ -16,7 +17,7 @@ public:
                                      uint32_t max_bands);
     // Clears the band's list heads and counters and builds its lists. stats_slot selects this band's
     // FF_STAT_COUNT counters in `stats`.
-    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
+    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const ShadowPass& shadow,
                      const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                      uint32_t method);  // FF_HAIR_*
 

@@ -5,6 +5,7 @@
 
 #include "render/gpu_scene.h"
 #include "render/settings.h"
+#include "render/shadow_pass.h"
 
 namespace ff {
 
@@ -12,7 +13,7 @@ class SurfacePass {
 public:
     static Result<SurfacePass> create(vk::Context& ctx, bool ray_query);
     void record(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                const vk::Buffer& shadow, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
+                const ShadowPass& shadow, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
                 uint32_t height);
     bool ray_query = false;
 

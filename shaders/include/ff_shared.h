@@ -28,6 +28,16 @@ using uint = uint32_t;
 #define FF_HAIR_ZBUFFER 2u   // opaque one-pixel lines, nearest wins (no coverage, no blending)
 #define FF_HAIR_WBOIT 3u     // exact coverage, weighted blended OIT (McGuire & Bavoil 2013)
 
+// Hair shadows: none (meshes only), the seed's binary composite buffer, or deep opacity maps.
+#define FF_HAIR_SHADOWS_NONE 0u
+#define FF_HAIR_SHADOWS_BINARY 1u
+#define FF_HAIR_SHADOWS_DOM 2u
+#define FF_DOM_MAX_LAYERS 16
+#define FF_DOM_SCALE 4096.0  // fixed-point scale of stored optical depth
+// What the hair pass of the shadow buffers writes.
+#define FF_HAIR_MAP_DEPTH 0u
+#define FF_HAIR_MAP_OPACITY 1u
+
 // Surface paths.
 #define FF_SURFACES_BVH 0u
 #define FF_SURFACES_RAYQUERY 1u
@@ -53,7 +63,8 @@ FF_STRUCT(GpuLight) {
     vec4 axis_x;     // xyz unit; w = scale.x
     vec4 axis_y;     // xyz unit; w = scale.y
     vec4 radiance;   // rgb = color * intensity; w unused
-    vec4 depth;      // x = near, y = far, z = world size of one shadow texel at z = 1 (spot) or anywhere (dir.), w unused
+    vec4 depth;      // x = near, y = far, z = world size of one shadow texel at z = 1 (spot) or anywhere (dir.),
+                     // w = deep-opacity layer spacing in normalized depth
     uvec4 shadow;    // x = offset of this light's map in the shadow buffers (texels), y = resolution, z, w unused
 };
 
@@ -72,6 +83,7 @@ FF_STRUCT(GpuFrame) {
     vec4 background;  // rgba, straight: the image is composited over it
     uvec4 counts;     // x = light count, y = surface path, z = pcf kernel size (odd, texels), w = surface spp (per axis)
     vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels), w unused
+    uvec4 shadow_mode; // x = hair shadows (FF_HAIR_SHADOWS_*), y = deep-opacity layers, z, w unused
     GpuLight lights[FF_MAX_LIGHTS];
 };
 
@@ -122,7 +134,7 @@ FF_STRUCT(GpuMeshMaterial) {
 #ifdef __cplusplus
 static_assert(sizeof(GpuLight) == 112);
 static_assert(sizeof(GpuCamera) == 80);
-static_assert(sizeof(GpuFrame) == 80 + 16 * 4 + 112 * FF_MAX_LIGHTS);
+static_assert(sizeof(GpuFrame) == 80 + 16 * 5 + 112 * FF_MAX_LIGHTS);
 static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuHairMaterial) == 48);
 static_assert(sizeof(GpuFragment) == 16);

@@ -24,6 +24,7 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
         float reach = 0.5 * float(frame.counts.z) + 1.0;
         float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, p, bias, frame.counts.z);
+        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) s *= dom_transmittance(L, i, p, bias, frame.counts.z);
         if (s <= 0.0) continue;
         c += s * L.radiance.rgb * kajiya_kay(t, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);
     }

@@ -19,6 +19,9 @@ float light_texel_size(GpuLight L, float z) {
     return uint(L.origin.w) == FF_LIGHT_SPOT ? L.depth.z * z : L.depth.z;
 }
 
+// Deep-opacity layer spacing in normalized depth.
+float dom_spacing(GpuLight L) { return max(L.depth.w, 1e-7); }
+
 // Unit vector from p toward the light, and whether p is inside the light's cone (always for directional).
 vec3 light_vector(GpuLight L, vec3 p, out bool inside) {
     if (uint(L.origin.w) == FF_LIGHT_SPOT) {
@@ -69,5 +72,50 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
     }
     return lit / float(k * k);
 }
+
+#ifdef FF_DOM_LOOKUP
+// Deep opacity maps: the transmittance of the hair between light L (index li) and world point p,
+// filtered with the same PCF weights as the depth test. The includer defines
+// uint hair_nearest_bits(uint index) (the hair depth map) and uint dom_sigma(uint index) (layers).
+// Layer k holds the optical depth of hair in [d0 + k s, d0 + (k + 1) s) from the texel's nearest
+// hair d0 (the last layer also everything beyond); a point at depth d sees the layers before its
+// own and the part of its own layer in front of it (linear within a layer).
+float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
+    vec4 q = light_project(L, p);
+    uint res = L.shadow.y;
+    if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return 1.0;
+    vec2 tc = (q.xy * 0.5 + 0.5) * float(res);
+    int fx, fy;
+    float ax, ay;
+    pcf_weights_1d(tc.x, k, fx, ax);
+    pcf_weights_1d(tc.y, k, fy, ay);
+    float d = q.z - bias;
+    uint layers = frame.shadow_mode.y;
+    float spacing = dom_spacing(L);
+    uint plane = res * res;
+    float trans = 0.0;
+    for (uint j = 0u; j <= k; ++j) {
+        int ty = clamp(fy + int(j), 0, int(res) - 1);
+        float wy = pcf_weight(j, k, ay);
+        for (uint i = 0u; i <= k; ++i) {
+            int tx = clamp(fx + int(i), 0, int(res) - 1);
+            uint texel = uint(ty) * res + uint(tx);
+            float d0 = uintBitsToFloat(hair_nearest_bits(L.shadow.x + texel));
+            float t = 1.0;
+            if (d > d0) {
+                float x = (d - d0) / spacing;
+                float sigma = 0.0;
+                for (uint l = 0u; l < layers; ++l) {
+                    float f = l + 1u == layers && x > float(layers) ? 1.0 : clamp(x - float(l), 0.0, 1.0);
+                    sigma += f * float(dom_sigma((li * layers + l) * plane + texel));
+                }
+                t = exp(-sigma / FF_DOM_SCALE);
+            }
+            trans += t * wy * pcf_weight(i, k, ax);
+        }
+    }
+    return trans / float(k * k);
+}
+#endif
 
 #endif
