@@ -19,7 +19,8 @@ layout(set = 0, binding = 2, std430) readonly buffer Segments { uvec2 segments[]
 layout(set = 0, binding = 3, std430) buffer Hair { uint hair_depth[]; };
 layout(set = 0, binding = 4, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 5, std430) buffer Opacity { uint dom[]; };
-layout(push_constant) uniform Push { uint light; uint segment_count; uint mode; } pc;
+layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };
+layout(push_constant) uniform Push { uint light; uint strand_count; uint mode; } pc;
 
 float shadow_texel(uint i) { return 0.0; }
 #include "shadow.glsl"
@@ -42,7 +43,29 @@ void deposit(GpuLight L, uint res, ivec2 t, float d, float coverage) {
     atomicAdd(dom[(pc.light * layers + k) * res * res + texel], uint(sigma * FF_DOM_SCALE + 0.5));
 }
 
-void draw_segment(uint s) {
+// The walk's current texel: its line length so far is deposited when the walk leaves it, so the
+// pieces of consecutive segments of one strand inside one texel add up to one coverage (their
+// coverages add; only different strands combine as independent occluders).
+struct Run {
+    ivec2 cell;
+    float len;    // line length inside the cell, texels
+    float depth;  // normalized depth where the walk entered the cell
+    vec2 across;  // unit vector across the line
+    int m;        // texels across the strand's width
+    float w_each; // width covered in each of them, texels
+    float opacity;
+};
+
+void flush(GpuLight L, uint res, Run r) {
+    if (r.m == 0) return;
+    float cov = pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : min(r.w_each * r.len, 1.0) * r.opacity;
+    for (int k = 0; k < r.m; ++k) {
+        vec2 off = (float(k) - 0.5 * float(r.m - 1)) * r.across;
+        deposit(L, res, ivec2(floor(vec2(r.cell) + 0.5 + off)), r.depth, cov);
+    }
+}
+
+void draw_segment(uint s, inout Run run) {
     GpuLight L = frame.lights[pc.light];
     uint res = L.shadow.y;
     uvec2 seg = segments[s];
@@ -67,43 +90,55 @@ void draw_segment(uint s) {
     vec2 dir2 = tb - ta;
     float line_len = length(dir2);
     vec2 across = line_len > 0.0 ? vec2(-dir2.y, dir2.x) / line_len : vec2(1.0, 0.0);
-    float len = max(abs(dir2.x), abs(dir2.y));
-    uint steps = uint(min(ceil(len * 2.0), 8192.0)) + 1u;
-    float step_len = line_len / float(steps);
     bool spot = uint(L.origin.w) == FF_LIGHT_SPOT;
-    // Walk the line; a run of steps inside one texel deposits once when the walk leaves it.
-    ivec2 run_texel = ivec2(-1000000);
-    float run_len = 0.0, run_d = 0.0;
-    for (uint i = 0u; i <= steps + 1u; ++i) {
-        bool done = i > steps;
-        float t = min(float(i) / float(steps), 1.0);
-        vec2 p = mix(ta, tb, t);
-        ivec2 texel = ivec2(floor(p));
-        if (!done && texel == run_texel) {
-            run_len += step_len;
-            continue;
+    if (line_len < 1e-6) {
+        // Seen end-on from the light: a disc of diameter w.
+        float d = max((0.5 * (qa.w + qb.w) - L.depth.x) / (L.depth.y - L.depth.x), 0.0);
+        deposit(L, res, ivec2(floor(ta)), d, pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : min(0.785398 * w * w, 1.0) * opacity);
+        return;
+    }
+    // Exact grid traversal (Amanatides & Woo 1987): every texel the centre line crosses, with the
+    // length of line inside it, so that the deposited area is exactly w x length.
+    ivec2 cell = ivec2(floor(ta));
+    ivec2 stepv = ivec2(dir2.x > 0.0 ? 1 : -1, dir2.y > 0.0 ? 1 : -1);
+    vec2 inv = vec2(dir2.x != 0.0 ? 1.0 / abs(dir2.x) : 1e30, dir2.y != 0.0 ? 1.0 / abs(dir2.y) : 1e30);
+    vec2 frac_ = ta - vec2(cell);
+    vec2 tmax = vec2(dir2.x > 0.0 ? (1.0 - frac_.x) : frac_.x, dir2.y > 0.0 ? (1.0 - frac_.y) : frac_.y) * inv;
+    vec2 tdelta = inv;
+    float t = 0.0;
+    for (uint it = 0u; it < 16384u; ++it) {
+        float t_next = min(min(tmax.x, tmax.y), 1.0);
+        float run_len = (t_next - t) * line_len;
+        if (cell == run.cell && run.m > 0) {
+            run.len += run_len;
+        } else {
+            flush(L, res, run);
+            // Light-space depth where the walk enters the texel: linear in an orthographic map,
+            // 1/z linear in a perspective one.
+            float z = spot ? 1.0 / mix(1.0 / qa.w, 1.0 / qb.w, t) : mix(qa.w, qb.w, t);
+            run = Run(cell, run_len, max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0), across, m, w_each, opacity);
         }
-        if (run_texel.x != -1000000) {
-            // Deposit the finished run, across the strand's width.
-            for (int k = 0; k < m; ++k) {
-                vec2 off = (float(k) - 0.5 * float(m - 1)) * across;
-                ivec2 tk = ivec2(floor(vec2(run_texel) + 0.5 + off));
-                float cov = pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : w_each * max(run_len, 1e-3) * opacity;
-                deposit(L, res, tk, run_d, cov);
-            }
+        if (t_next >= 1.0) break;
+        t = t_next;
+        if (tmax.x < tmax.y) {
+            cell.x += stepv.x;
+            tmax.x += tdelta.x;
+        } else {
+            cell.y += stepv.y;
+            tmax.y += tdelta.y;
         }
-        if (done) break;
-        // Light-space depth at this point of the line: linear for an orthographic map, 1/z linear
-        // in the map for a perspective one.
-        float z = spot ? 1.0 / mix(1.0 / qa.w, 1.0 / qb.w, t) : mix(qa.w, qb.w, t);
-        run_texel = texel;
-        run_len = i == 0u || i == steps ? 0.5 * step_len : step_len;
-        run_d = max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0);
     }
 }
 
 void main() {
-    // Grid-stride loop: dispatches are capped at 65535 groups.
-    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
-        draw_segment(s);
+    // One thread per strand, its segments in order (grid-stride: dispatches are capped at 65535 groups).
+    for (uint k = gl_GlobalInvocationID.x; k < pc.strand_count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+        uvec2 range = strand_segments[k];
+        Run run;
+        run.m = 0;
+        run.cell = ivec2(-1000000);
+        for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, run);
+        GpuLight L = frame.lights[pc.light];
+        flush(L, L.shadow.y, run);
+    }
 }

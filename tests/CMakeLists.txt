@@ -30,3 +30,10 @@ if(FF_CLI_TESTS)
   add_dependencies(test_cli filiform-view)  # tests/cli/test_viewer.cpp runs it under xvfb-run
   gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endif()
+
+# Smoke configuration of the speed-against-accuracy bench (tools/bench_methods.py): a 64x48 scene, a few
+# methods, a 16-spp reference; checks the CSV's columns and that the reference converges. Seconds.
+add_test(NAME BenchSmoke
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/bench_methods.py --smoke --build ${CMAKE_BINARY_DIR}
+          --out ${CMAKE_BINARY_DIR}/bench_smoke)
+set_tests_properties(BenchSmoke PROPERTIES ENVIRONMENT "FF_VALIDATION=1" TIMEOUT 300)

@@ -182,10 +182,12 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
         }
         std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
     }
-    std::vector<glm::uvec2> segs;
+    std::vector<glm::uvec2> segs, strand_segs;
     segs.reserve(st.segment_count());
+    strand_segs.reserve(order.size());
     for (uint32_t k : order) {
         uint32_t a = st.first[k], b = st.first[k + 1];
+        if (b > a + 1) strand_segs.emplace_back(uint32_t(segs.size()), b - a - 1);
         for (uint32_t i = a; i + 1 < b; ++i) {
             uint32_t flags = (i == a ? FF_SEG_ROOT : 0u) | (i + 2 == b ? FF_SEG_TIP : 0u);
             segs.emplace_back(i, k | flags);
@@ -204,6 +206,9 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     FF_TRY(cb, vk::upload_new(ctx, std::span<const glm::vec4>(colors), 0, "hair colours"));
     FF_TRY(sb, vk::upload_new(ctx, std::span<const glm::uvec2>(segs), 0, "hair segments"));
     FF_TRY(smb, vk::upload_new(ctx, std::span<const uint32_t>(geo.strand_material), 0, "strand materials"));
+    FF_TRY(ssb, vk::upload_new(ctx, std::span<const glm::uvec2>(strand_segs), 0, "strand segment ranges"));
+    s.strand_segments = std::move(ssb);
+    s.drawn_strand_count = uint32_t(strand_segs.size());
     FF_TRY(hmb, vk::upload_new(ctx, std::span<const gpu::GpuHairMaterial>(hm), 0, "hair materials"));
     s.points = std::move(pb);
     s.colors = std::move(cb);

@@ -34,6 +34,8 @@ struct GpuScene {
     bool has_tlas = false;
     // Strands.
     vk::Buffer points, colors, segments, strand_material, hair_materials;
+    vk::Buffer strand_segments;      // per drawn strand (>= 1 segment), GPU order: (first segment, count)
+    uint32_t drawn_strand_count = 0;
     uint32_t point_count = 0, segment_count = 0, strand_count = 0;
     // CPU copies of what the reference tracer builds its BVH from (triangle soup, segment records
     // in GPU order, points with diameters).

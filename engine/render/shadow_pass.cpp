@@ -48,7 +48,8 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
     FF_TRY(hair_pipe, vk::Pipeline::compute(ctx, "shadow_hair.comp",
                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                             3 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -120,11 +121,12 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
                              uint32_t mode) {
     FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
     const bool draw = mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0;
-    const uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+    const uint32_t groups = std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
     auto dispatch_all = [&](uint32_t map_mode) {
-        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}, {&scene.colors}, {&opacity}});
+        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
+                         {&scene.strand_segments}});
         for (uint32_t i = 0; i < lights; ++i) {
-            uint32_t push[3] = {i, scene.segment_count, map_mode};
+            uint32_t push[3] = {i, scene.drawn_strand_count, map_mode};
             hair_.push(cmd, push, sizeof(push));
             vkCmdDispatch(cmd, groups, 1, 1);
         }

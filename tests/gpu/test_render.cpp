@@ -11,6 +11,7 @@
 #include <span>
 
 #include "scene/shapes.h"
+#include "builders.h"
 #include "support.h"
 
 namespace ff {
@@ -21,60 +22,13 @@ using test::dump_images;
 using test::GpuTest;
 using test::render;
 using test::square_camera;
+using test::GeoBuilder;
+using test::line;
+using test::matte_scene;
+using test::fast_settings;
+using test::ground_camera;
 
 constexpr float pi = 3.14159265358979f;
-
-// Builds a SceneGeometry directly: every strand attribute filled per point, bounds kept up to date.
-struct GeoBuilder {
-    SceneGeometry g;
-
-    uint32_t material(glm::vec3 ambient, glm::vec3 specular = glm::vec3(0.0f), float shininess = 40.0f) {
-        HairMaterial m;
-        m.ambient = ambient;
-        m.specular = specular;
-        m.shininess = shininess;
-        g.materials.push_back(m);
-        return uint32_t(g.materials.size() - 1);
-    }
-    void strand(std::span<const glm::vec3> pts, float thickness, glm::vec3 color, float transparency,
-                uint32_t mat) {
-        for (auto& p : pts) {
-            g.strands.points.push_back(p);
-            g.strands.thickness.push_back(thickness);
-            g.strands.color.push_back(color);
-            g.strands.transparency.push_back(transparency);
-            g.bounds.grow(p);
-        }
-        g.strands.first.push_back(uint32_t(g.strands.points.size()));
-        g.strand_material.push_back(mat);
-    }
-    void mesh(Mesh m) {
-        g.bounds.grow(bounds_of(m));
-        g.meshes.push_back(std::move(m));
-    }
-};
-
-// n segments from a to b.
-std::vector<glm::vec3> line(glm::vec3 a, glm::vec3 b, int n) {
-    std::vector<glm::vec3> p;
-    for (int i = 0; i <= n; ++i) p.push_back(a + (b - a) * (float(i) / float(n)));
-    return p;
-}
-
-// No lights, no ambient, transparent black background: the image is the matte of Ka-coloured hair.
-Scene matte_scene(const CameraDesc& cam) {
-    Scene s;
-    s.camera = cam;
-    s.background = glm::vec4(0.0f);
-    s.ambient = glm::vec3(0.0f);
-    return s;
-}
-
-RenderSettings fast_settings() {
-    RenderSettings r;
-    r.shadow_res = 256;
-    return r;
-}
 
 const glm::vec4& px(const FrameImage& img, int x, int y) { return img.rgba[size_t(y) * img.width + size_t(x)]; }
 
@@ -118,16 +72,6 @@ Mesh facing_quad(float z0, float hs, glm::vec3 albedo) {
     m.indices = {0, 1, 2, 0, 2, 3};
     m.color = albedo;
     return m;
-}
-
-// A camera straight above the ground (y = 0) so that world_width units fill w pixels, image right = +X and
-// image up = -Z: pixel (x, y) centre is at world (-world_width/2 + (x + 0.5) * s, 0, -H/2 + (y + 0.5) * s).
-CameraDesc ground_camera(uint32_t w, uint32_t h, float world_width) {
-    CameraDesc c = square_camera(w, h, world_width);
-    c.eye = glm::vec3(0.0f, 1000.0f, 0.0f);
-    c.target = glm::vec3(0.0f);
-    c.up = glm::vec3(0.0f, 0.0f, -1.0f);
-    return c;
 }
 
 // ---------------------------------------------------------------------------------------------------------------

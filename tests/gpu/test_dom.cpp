@@ -1,0 +1,207 @@
+// Deep opacity maps (--hair-shadows dom): fractional hair shadows, checked against their geometry.
+//
+// The scenes look straight down at a ground plane (ground_camera, one world unit per pixel) lit by a
+// directional light at 45 degrees, so a strand's shadow lands beside its own image. With ambient 0 the
+// direct term of a ground pixel is albedo * L * cos(45) times the lit fraction S, so the hairless
+// render gives the lit value of every pixel and S = value / lit.
+#include <cmath>
+
+#include "builders.h"
+#include "render/frame_constants.h"
+
+namespace ff {
+namespace {
+
+using namespace test;
+
+const glm::vec3 light_dir = glm::normalize(glm::vec3(0.0f, -1.0f, 1.0f));
+
+struct DomScene {
+    Scene scene;
+    GeoBuilder b;
+    uint32_t mat = 0;
+    // unit: world units per pixel; ground: the ground plane's size (default: the view and a margin).
+    DomScene(uint32_t w, uint32_t h, float unit = 1.0f, float ground = 0.0f)
+        : scene(matte_scene(ground_camera(w, h, float(w) * unit))) {
+        LightDesc l;
+        l.direction = light_dir;
+        scene.lights = {l};
+        Mesh plane = ground > 0.0f ? make_plane({ground, ground}) : make_plane({float(w) + 40.0f, float(h) + 40.0f});
+        plane.color = glm::vec3(1.0f);
+        b.mesh(plane);
+        mat = b.material(glm::vec3(0.0f));
+    }
+    float texel(uint32_t res) const { return make_light(scene.lights[0], b.g.bounds, res, 0).depth.z; }
+};
+
+RenderSettings dom_settings(uint32_t res) {
+    RenderSettings r = fast_settings();
+    r.shadow_res = res;
+    r.hair_shadow_mode = HairShadowMode::dom;
+    r.dom_spacing = 1.0f;  // layers of one world unit: the ground is many layers behind the hair
+    return r;
+}
+
+// Total darkening of the ground, in pixels: sum over pixels of 1 - S, away from the strands' own
+// image (rows [skip0, skip1)).
+double darkening(const FrameImage& lit, const FrameImage& img, int skip0, int skip1) {
+    double sum = 0.0;
+    for (uint32_t y = 0; y < img.height; ++y) {
+        if (int(y) >= skip0 && int(y) < skip1) continue;
+        for (uint32_t x = 0; x < img.width; ++x) {
+            float l = lit.rgba[y * img.width + x].g, v = img.rgba[y * img.width + x].g;
+            if (l > 1e-4f) sum += 1.0 - v / l;
+        }
+    }
+    return sum;
+}
+
+// A straight strand w shadow texels wide casts a shadow of its own area (width / cos(45) x the
+// image width), within 5%, for w from 0.1 to 2; the binary composite buffer makes a thin strand
+// cast at least a whole texel.
+class DomThinShadow : public GpuTest, public ::testing::WithParamInterface<float> {};
+
+TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
+    const float w_texels = GetParam();
+    // Eight pixels per world unit and a coarse map on a large ground (texels of about 0.65 units on
+    // the ground): the filtered shadow must span many pixels for the pixel sum to measure its area.
+    const uint32_t W = 128, H = 96, res = 128;
+    const float unit = 0.125f;
+    DomScene d(W, H, unit, 40.0f);
+    const float zs = -3.0f, h = 4.0f, half = 0.5f * float(W) * unit + 2.0f;
+    d.b.strand(line({-half, h, zs}, {half, h, zs}, 16), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
+    const float thickness = w_texels * d.texel(res);  // the bounds do not depend on the thickness
+    for (auto& t : d.b.g.strands.thickness) t = thickness;
+
+    RenderSettings none = dom_settings(res);
+    none.hair_shadows = false;
+    FrameImage lit = render(d.scene, d.b.g, none);
+    FrameImage dom = render(d.scene, d.b.g, dom_settings(res));
+    RenderSettings bin = dom_settings(res);
+    bin.hair_shadow_mode = HairShadowMode::binary;
+    FrameImage binary = render(d.scene, d.b.g, bin);
+    ASSERT_FALSE(dom.rgba.empty());
+
+    // The strand's own image is at row (zs + H unit / 2) / unit; its shadow at z = zs + h.
+    const int own = int((zs + 0.5f * float(H) * unit) / unit);
+    const double px_area = double(unit) * unit;
+    const double expected = double(thickness) * std::sqrt(2.0) * double(W) * unit;
+    const double got = darkening(lit, dom, own - 8, own + 9) * px_area;
+    EXPECT_NEAR(got / expected, 1.0, 0.05) << "w = " << w_texels << " texels: darkening " << got << ", area " << expected;
+    if (w_texels < 0.5f) {
+        const double bin_got = darkening(lit, binary, own - 8, own + 9) * px_area;
+        const double texel_row = double(d.texel(res)) * std::sqrt(2.0) * double(W) * unit;
+        EXPECT_GT(bin_got, 0.8 * texel_row) << "the binary buffer should cast about a texel row";
+    }
+    if (HasFailure()) std::printf("images in %s\n", dump_images("DomThinShadow", dom, &lit).c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, DomThinShadow, ::testing::Values(0.1f, 0.3f, 1.0f, 2.0f));
+
+// N sheets of opacity a between the light and the ground: the ground behind all of them receives
+// (1 - a)^N of the light (within 3%, the coverage quantization at the sheets' edges being away
+// from the measured line); a ground point behind fewer sheets receives more; S stays in [0, 1].
+class DomLayers : public GpuTest {};
+
+TEST_F(DomLayers, TransmittanceIsProductAndMonotonic) {
+    const uint32_t W = 96, H = 96, res = 512;
+    const float a = 0.4f;
+    const float zs = -25.0f, h = 30.0f;
+    double previous = 1.0;
+    for (int n = 1; n <= 4; ++n) {
+        DomScene d(W, H);
+        // Strands stacked toward the light, each 4 texels wide (fully covering the texels under
+        // its centre line), 3 world units apart along the light.
+        d.b.strand(line({-70, h, zs}, {70, h, zs}, 14), 0.01f, glm::vec3(0.5f), 1.0f - a, d.mat);
+        const float thickness = 4.0f * d.texel(res);
+        d.b.g = {};
+        d.b.mesh([&] {
+            Mesh p = make_plane({float(W) + 40.0f, float(H) + 40.0f});
+            p.color = glm::vec3(1.0f);
+            return p;
+        }());
+        d.mat = d.b.material(glm::vec3(0.0f));
+        for (int j = 0; j < n; ++j) {
+            glm::vec3 off = -light_dir * (3.0f * float(j));
+            d.b.strand(line(glm::vec3(-70, h, zs) + off, glm::vec3(70, h, zs) + off, 14), thickness, glm::vec3(0.5f),
+                       1.0f - a, d.mat);
+        }
+        RenderSettings none = dom_settings(res);
+        none.hair_shadows = false;
+        RenderSettings rs = dom_settings(res);
+        rs.pcf = 1;
+        FrameImage lit = render(d.scene, d.b.g, none);
+        FrameImage img = render(d.scene, d.b.g, rs);
+        ASSERT_FALSE(img.rgba.empty());
+        // Shadow centre on the ground: z = zs + h (all sheets line up along the light).
+        const int row = int(zs + h + float(H) / 2.0f);
+        double sum = 0.0;
+        int count = 0;
+        for (int x = 20; x < int(W) - 20; ++x) {
+            float l = lit.rgba[row * W + x].g, v = img.rgba[row * W + x].g;
+            float s = v / l;
+            EXPECT_GE(s, -1e-4f);
+            EXPECT_LE(s, 1.0f + 1e-4f);
+            sum += s;
+            ++count;
+        }
+        const double mean = sum / count, expected = std::pow(1.0 - a, n);
+        EXPECT_NEAR(mean, expected, 0.03) << n << " sheets of opacity " << a;
+        EXPECT_LT(mean, previous) << "more sheets in front must transmit less";
+        previous = mean;
+        if (HasFailure()) {
+            std::printf("images in %s\n", dump_images("DomLayers", img, &lit).c_str());
+            return;
+        }
+    }
+}
+
+// The front strand of a stack is unshadowed by hair: its pixels equal those rendered without hair
+// shadows. And an opaque mesh between the light and everything lets no light through, whatever the
+// hair does.
+class DomFrontAndOccluder : public GpuTest {};
+
+TEST_F(DomFrontAndOccluder, FrontStrandLitAndNoLeakThroughMesh) {
+    const uint32_t W = 96, H = 64, res = 512;
+    DomScene d(W, H);
+    HairMaterial lit_mat;
+    lit_mat.ambient = glm::vec3(0.0f);
+    lit_mat.specular = glm::vec3(0.0f);
+    d.b.g.materials.push_back(lit_mat);
+    const uint32_t m = uint32_t(d.b.g.materials.size() - 1);
+    const float zs = -10.0f, h = 20.0f;
+    // Front strand nearest the light, two behind it along the light direction.
+    for (int j = 0; j < 3; ++j) {
+        glm::vec3 off = light_dir * (8.0f * float(j));  // 5.7 pixels apart in the image
+        d.b.strand(line(glm::vec3(-60, h, zs) + off, glm::vec3(60, h, zs) + off, 12), 1.5f, glm::vec3(0.8f), 0.5f, m);
+    }
+    RenderSettings none = dom_settings(res);
+    none.hair_shadows = false;
+    FrameImage ref = render(d.scene, d.b.g, none);
+    FrameImage img = render(d.scene, d.b.g, dom_settings(res));
+    ASSERT_FALSE(img.rgba.empty());
+    // The front strand's image row (it is the topmost: largest y, seen first from above).
+    const int row = int(zs + float(H) / 2.0f);
+    for (int x = 20; x < int(W) - 20; ++x) {
+        const glm::vec4 a = ref.rgba[row * W + x], b = img.rgba[row * W + x];
+        ASSERT_NEAR(a.g, b.g, 1e-3f) << "front strand pixel " << x << " darkened by hair shadows";
+    }
+
+    // An opaque quad high above blocks the light for the whole view: ground and hair get no direct light.
+    Mesh roof;
+    roof.positions = {{-200, 60, -200}, {200, 60, -200}, {200, 60, 200}, {-200, 60, 200}};
+    roof.normals.assign(4, glm::vec3(0, 1, 0));
+    roof.indices = {0, 1, 2, 0, 2, 3};
+    roof.color = glm::vec3(1.0f);
+    d.b.mesh(roof);
+    Scene below = d.scene;
+    below.camera.eye = glm::vec3(0.0f, 50.0f, 0.0f);  // under the roof, looking down
+    FrameImage dark = render(below, d.b.g, dom_settings(res));
+    ASSERT_FALSE(dark.rgba.empty());
+    float brightest = 0.0f;
+    for (auto& c : dark.rgba) brightest = std::max(brightest, c.g);
+    EXPECT_LT(brightest, 1e-4f) << "light leaked through the opaque roof";
+}
+
+}  // namespace
+}  // namespace ff
