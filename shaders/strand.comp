@@ -2,7 +2,7 @@
 // Strand pass (seed 13.3.3.2): one thread per segment. The segment's screen footprint (coverage.glsl)
 // is intersected with every pixel square it touches; each touched pixel whose hairless depth is
 // farther than the strand gets a fragment (depth, intensity I of Eq. 13.3, coverage A) appended to
-// its linked list. Intensity is shaded at the two ends (tangent averaged with the neighbours) and
+// its linked list. Intensity is shaded at the two ends (hair_shade.comp, once per point) and
 // interpolated; A is the exact covered fraction times the strand's opacity.
 // Only rows in [band_y0, band_y1) are stored: a frame whose fragments exceed the node pool is
 // rendered in bands (engine/render/strand_pass.cpp).
@@ -17,15 +17,11 @@ layout(local_size_x = FF_LINEAR_GROUP) in;
 layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 3, std430) readonly buffer Segments { uvec2 segments[]; };
-layout(set = 0, binding = 4, std430) readonly buffer StrandMat { uint strand_material[]; };
-layout(set = 0, binding = 5, std430) readonly buffer Materials { GpuHairMaterial materials[]; };
-layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
-layout(set = 0, binding = 7, std430) readonly buffer SurfDepth { float surface_depth[]; };
-layout(set = 0, binding = 8, std430) buffer Heads { uint heads[]; };
-layout(set = 0, binding = 9, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
-layout(set = 0, binding = 10, std430) buffer Stats { uint stats[]; };
-layout(set = 0, binding = 11, std430) readonly buffer HairDepth { uint hair_depth[]; };
-layout(set = 0, binding = 12, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = 4, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
+layout(set = 0, binding = 5, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = 6, std430) buffer Heads { uint heads[]; };
+layout(set = 0, binding = 7, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
+layout(set = 0, binding = 8, std430) buffer Stats { uint stats[]; };
 layout(push_constant) uniform Push {
     uint segment_count;
     uint band_y0;
@@ -34,13 +30,6 @@ layout(push_constant) uniform Push {
     uint stats_offset;  // this band's FF_STAT_COUNT counters
     uint method;        // FF_HAIR_*
 } pc;
-
-float shadow_texel(uint i) { return shadow_map[i]; }
-uint hair_nearest_bits(uint i) { return hair_depth[i]; }
-uint dom_sigma(uint i) { return dom[i]; }
-#define FF_DOM_LOOKUP
-#include "strand_geometry.glsl"
-#include "hair_shading.glsl"
 
 const float NEAR = 1e-4;
 
@@ -86,8 +75,6 @@ void draw_segment(uint s) {
     vec3 sp = s0, sn = s1;
     if (!root) sp = camera_project(cam, points[i0 - 1u].xyz);
     if (!tip) sn = camera_project(cam, points[i0 + 2u].xyz);
-    vec3 tan0, tan1;
-    segment_tangents(seg, t, tan0, tan1);
 
     float h0 = 0.5 * P0.w * camera_pixels_per_unit(cam, s0.z);
     float h1 = 0.5 * P1.w * camera_pixels_per_unit(cam, s1.z);
@@ -108,11 +95,8 @@ void draw_segment(uint s) {
     int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
     if (x0 > x1 || y0 > y1) return;
 
-    uint mi = strand_material[seg.y & FF_SEG_STRAND_MASK];
-    GpuHairMaterial mat = materials[mi];
     vec4 c0 = colors[i0], c1 = colors[i0 + 1u];
-    vec3 I0 = shade_hair(P0.xyz, tan0, c0.rgb, mat);
-    vec3 I1 = shade_hair(P1.xyz, tan1, c1.rgb, mat);
+    vec3 I0 = intensity[i0].rgb, I1 = intensity[i0 + 1u].rgb;
 
     float slen = length(s1.xy - s0.xy);
     float reach = max(max(m0, m1), max(cap0, cap1)) + 0.75;  // > half the pixel diagonal

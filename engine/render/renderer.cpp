@@ -68,6 +68,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->surface_ = std::move(surface);
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
     r->strands_ = std::move(strands);
+    if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
     FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
     r->resolve_ = std::move(resolve);
     FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
@@ -188,6 +189,11 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
                             : settings_.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
                                                                                : FF_HAIR_SHADOWS_BINARY);
         surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
+        if (settings_.hair) {
+            timer_.begin(cmd, "strands.shade");
+            strands_.record_shading(cmd, frame_, *gpu_, shadow_);
+            timer_.end(cmd);
+        }
         record_bands(cmd, bands_);
     });
     mesh_shadows_valid_ = true;

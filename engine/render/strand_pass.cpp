@@ -26,10 +26,36 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.nodes = std::move(n);
     p.stats = std::move(s);
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 12; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
+    types.resize(1);
+    for (int i = 1; i <= 9; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    FF_TRY(shade, vk::Pipeline::compute(ctx, "hair_shade.comp", types, sizeof(uint32_t)));
+    p.shade_ = std::move(shade);
     return p;
+}
+
+Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points) {
+    VkDeviceSize need = std::max<VkDeviceSize>(VkDeviceSize(points) * 16, 16);
+    if (intensity.size >= need) return {};
+    if (need > ctx.properties.limits.maxStorageBufferRange)
+        return fail("hair: " + std::to_string(points) + " points need more shading memory than one storage buffer holds");
+    FF_TRY(b, vk::Buffer::create(ctx, need, 0, vk::Memory::gpu, "strand intensities"));
+    intensity = std::move(b);
+    return {};
+}
+
+void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
+                                const ShadowPass& shadow) {
+    if (scene.segment_count == 0) return;
+    FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
+    shade_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
+                      {&scene.hair_materials}, {&shadow.composite}, {&shadow.hair_depth}, {&shadow.opacity},
+                      {&intensity}});
+    shade_.push(cmd, scene.segment_count);
+    vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+    vk::barrier(cmd);  // the strand pass reads the intensities
 }
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
@@ -41,9 +67,8 @@ void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const
     vkCmdFillBuffer(cmd, stats.handle, VkDeviceSize(stats_slot) * FF_STAT_COUNT * 4, FF_STAT_COUNT * 4, 0);
     vk::barrier(cmd);  // cleared heads and counters before the appends
     if (scene.segment_count > 0) {
-        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
-                             {&scene.hair_materials}, {&shadow.composite}, {&surface_depth}, {&heads}, {&nodes},
-                             {&stats}, {&shadow.hair_depth}, {&shadow.opacity}});
+        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&intensity}, {&surface_depth},
+                             {&heads}, {&nodes}, {&stats}});
         uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
         pipeline_.push(cmd, push, sizeof(push));
         uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);

@@ -21,12 +21,18 @@ public:
                      const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                      uint32_t method);  // FF_HAIR_*
 
+    // Makes room for the per-point intensities of a scene with this many points.
+    Result<void> reserve_points(vk::Context& ctx, uint32_t points);
+    // Shades every strand point once (hair_shade.comp); before the bands.
+    void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const ShadowPass& shadow);
+
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
+    vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)
     uint32_t capacity = 0;           // nodes
     uint32_t width = 0, height = 0, max_bands = 0;
 
 private:
-    vk::Pipeline pipeline_;
+    vk::Pipeline pipeline_, shade_;
 };
 
 }  // namespace ff
