@@ -15,15 +15,17 @@
 #include "frame.glsl"
 layout(local_size_x = FF_LINEAR_GROUP) in;
 layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this light's draw list
 layout(set = 0, binding = 3, std430) buffer Hair { uint hair_depth[]; };
 layout(set = 0, binding = 4, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 5, std430) buffer Opacity { uint dom[]; };
-layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };
+layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };  // per strand: (first, count) in the draw list
+layout(set = 0, binding = 7, std430) readonly buffer DrawCounts { uint draw_counts[]; };  // FF_LOD_*
 layout(push_constant) uniform Push { uint light; uint strand_count; uint mode; } pc;
 
 float shadow_texel(uint i) { return 0.0; }
 #include "shadow.glsl"
+#include "strand_geometry.glsl"
 
 void deposit(GpuLight L, uint res, ivec2 t, float d, float coverage) {
     if (t.x < 0 || t.y < 0 || t.x >= int(res) || t.y >= int(res) || coverage <= 0.0) return;
@@ -68,9 +70,14 @@ void flush(GpuLight L, uint res, Run r) {
 void draw_segment(uint s, inout Run run) {
     GpuLight L = frame.lights[pc.light];
     uint res = L.shadow.y;
-    uvec2 seg = segments[s];
-    vec4 a = points[seg.x], b = points[seg.x + 1u];
-    float opacity = 0.5 * (colors[seg.x].a + colors[seg.x + 1u].a);
+    GpuDrawSegment seg = segments[s];
+    uint ip, ia, ib, in_;
+    draw_points(seg, ip, ia, ib, in_);
+    vec4 a = points[ia], b = points[ib];
+    float widen = uintBitsToFloat(seg.v.w);
+    a.w *= widen;
+    b.w *= widen;
+    float opacity = 0.5 * (colors[ia].a + colors[ib].a);
     vec4 qa = light_project(L, a.xyz), qb = light_project(L, b.xyz);
     if (qa.w <= L.depth.x && qb.w <= L.depth.x) return;  // behind a spot light
     // Clip to the near plane so the perspective divide stays finite.
@@ -132,7 +139,8 @@ void draw_segment(uint s, inout Run run) {
 
 void main() {
     // One thread per strand, its segments in order (grid-stride: dispatches are capped at 65535 groups).
-    for (uint k = gl_GlobalInvocationID.x; k < pc.strand_count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+    uint count = min(draw_counts[FF_LOD_STRANDS], pc.strand_count);
+    for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         uvec2 range = strand_segments[k];
         Run run;
         run.m = 0;

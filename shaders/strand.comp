@@ -16,12 +16,13 @@
 layout(local_size_x = FF_LINEAR_GROUP) in;
 layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this view's draw list
 layout(set = 0, binding = 4, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
 layout(set = 0, binding = 5, std430) readonly buffer SurfDepth { float surface_depth[]; };
 layout(set = 0, binding = 6, std430) buffer Heads { uint heads[]; };
 layout(set = 0, binding = 7, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
 layout(set = 0, binding = 8, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = 9, std430) readonly buffer DrawCounts { uint draw_counts[]; };  // FF_LOD_*
 layout(push_constant) uniform Push {
     uint segment_count;
     uint band_y0;
@@ -30,6 +31,8 @@ layout(push_constant) uniform Push {
     uint stats_offset;  // this band's FF_STAT_COUNT counters
     uint method;        // FF_HAIR_*
 } pc;
+
+#include "strand_geometry.glsl"
 
 const float NEAR = 1e-4;
 
@@ -58,11 +61,15 @@ void joint(vec2 din, vec2 dout, float h, out vec2 n, out float m) {
 
 void draw_segment(uint s) {
     GpuCamera cam = frame.camera;
-    uvec2 seg = segments[s];
-    uint i0 = seg.x;
-    bool root = (seg.y & FF_SEG_ROOT) != 0u;
-    bool tip = (seg.y & FF_SEG_TIP) != 0u;
-    vec4 P0 = points[i0], P1 = points[i0 + 1u];
+    GpuDrawSegment seg = segments[s];
+    uint ip, i0, i1, in_;
+    draw_points(seg, ip, i0, i1, in_);
+    bool root = (seg.v.y & FF_SEG_ROOT) != 0u;
+    bool tip = (seg.v.y & FF_SEG_TIP) != 0u;
+    vec4 P0 = points[i0], P1 = points[i1];
+    float widen = uintBitsToFloat(seg.v.w);  // level of detail: kept strands are widened
+    P0.w *= widen;
+    P1.w *= widen;
     vec3 d3 = P1.xyz - P0.xyz;
     float len3 = length(d3);
     if (!(len3 > 0.0)) return;
@@ -73,8 +80,8 @@ void draw_segment(uint s) {
 
     // Neighbours (for mitred joints), and smooth tangents.
     vec3 sp = s0, sn = s1;
-    if (!root) sp = camera_project(cam, points[i0 - 1u].xyz);
-    if (!tip) sn = camera_project(cam, points[i0 + 2u].xyz);
+    if (!root) sp = camera_project(cam, points[ip].xyz);
+    if (!tip) sn = camera_project(cam, points[in_].xyz);
 
     float h0 = 0.5 * P0.w * camera_pixels_per_unit(cam, s0.z);
     float h1 = 0.5 * P1.w * camera_pixels_per_unit(cam, s1.z);
@@ -95,8 +102,8 @@ void draw_segment(uint s) {
     int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
     if (x0 > x1 || y0 > y1) return;
 
-    vec4 c0 = colors[i0], c1 = colors[i0 + 1u];
-    vec3 I0 = intensity[i0].rgb, I1 = intensity[i0 + 1u].rgb;
+    vec4 c0 = colors[i0], c1 = colors[i1];
+    vec3 I0 = intensity[i0].rgb, I1 = intensity[i1].rgb;
 
     float slen = length(s1.xy - s0.xy);
     float reach = max(max(m0, m1), max(cap0, cap1)) + 0.75;  // > half the pixel diagonal
@@ -157,6 +164,7 @@ void draw_segment(uint s) {
 
 void main() {
     // Grid-stride loop: dispatches are capped at 65535 groups.
-    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
+    uint count = min(draw_counts[FF_LOD_SEGMENTS], pc.segment_count);
+    for (uint s = gl_GlobalInvocationID.x; s < count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
         draw_segment(s);
 }

@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 
 #include "accel/bvh.h"
@@ -209,6 +210,25 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     FF_TRY(ssb, vk::upload_new(ctx, std::span<const glm::uvec2>(strand_segs), 0, "strand segment ranges"));
     s.strand_segments = std::move(ssb);
     s.drawn_strand_count = uint32_t(strand_segs.size());
+
+    // The full-detail draw list: every segment with its neighbours (GpuDrawSegment), width scale 1.
+    std::vector<gpu::GpuDrawSegment> draw(segs.size());
+    for (size_t i = 0; i < segs.size(); ++i) {
+        uint32_t a = segs[i].x, flags = segs[i].y;
+        uint32_t back = (flags & FF_SEG_ROOT) ? 0u : 1u, ahead = (flags & FF_SEG_TIP) ? 0u : 1u;
+        draw[i].v = glm::uvec4(a, flags, 1u | (back << 8) | (ahead << 16), std::bit_cast<uint32_t>(1.0f));
+    }
+    FF_TRY(dsb, vk::upload_new(ctx, std::span<const gpu::GpuDrawSegment>(draw), 0, "draw segments"));
+    FF_TRY(dst, vk::upload_new(ctx, std::span<const glm::uvec2>(strand_segs), 0, "draw strands"));
+    std::vector<uint32_t> counts(FF_LOD_COUNT, 0u);
+    counts[FF_LOD_SEGMENTS] = uint32_t(segs.size());
+    counts[FF_LOD_STRANDS] = uint32_t(strand_segs.size());
+    FF_TRY(dcb, vk::upload_new(ctx, std::span<const uint32_t>(counts), 0, "draw counts"));
+    s.full.segments = std::move(dsb);
+    s.full.strands = std::move(dst);
+    s.full.counts = std::move(dcb);
+    s.full.capacity_segments = uint32_t(segs.size());
+    s.full.capacity_strands = uint32_t(strand_segs.size());
     FF_TRY(hmb, vk::upload_new(ctx, std::span<const gpu::GpuHairMaterial>(hm), 0, "hair materials"));
     s.points = std::move(pb);
     s.colors = std::move(cb);

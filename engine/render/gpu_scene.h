@@ -10,6 +10,14 @@
 namespace ff {
 
 // A Vulkan acceleration structure and the buffer that holds it.
+// A list of strand segments as drawn from one view (GpuDrawSegment), the per-strand ranges in it, and
+// its counts (FF_LOD_COUNT uints: segments, strands, ...). The full-detail list belongs to the scene;
+// the level-of-detail pass writes one per view.
+struct DrawList {
+    vk::Buffer segments, strands, counts;
+    uint32_t capacity_segments = 0, capacity_strands = 0;
+};
+
 class AccelStructure {
 public:
     AccelStructure() = default;
@@ -36,6 +44,7 @@ struct GpuScene {
     vk::Buffer points, colors, segments, strand_material, hair_materials;
     vk::Buffer strand_segments;      // per drawn strand (>= 1 segment), GPU order: (first segment, count)
     uint32_t drawn_strand_count = 0;
+    DrawList full;                   // every segment at full detail (strands = strand_segments' ranges)
     uint32_t point_count = 0, segment_count = 0, strand_count = 0;
     // CPU copies of what the reference tracer builds its BVH from (triangle soup, segment records
     // in GPU order, points with diameters).

@@ -69,6 +69,11 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
     r->strands_ = std::move(strands);
     if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
+    if (settings.lod) {
+        if (!(settings.lod_px > 0.0f) || settings.lod_px > 64.0f) return fail("lod-px: must be in (0, 64]");
+        FF_TRY(lod, LodPass::create(ctx, *r->gpu_, 1 + uint32_t(scene.lights.size())));
+        r->lod_ = std::move(lod);
+    }
     FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
     r->resolve_ = std::move(resolve);
     FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
@@ -94,6 +99,8 @@ void Renderer::set_camera(const CameraDesc& camera) {
     scene_.camera = camera;
 }
 
+const DrawList* Renderer::camera_list() const { return lod_ ? &lod_->list(0) : &gpu_->full; }
+
 uint32_t Renderer::hair_method() const {
     switch (settings_.method) {
         case Method::unsorted: return FF_HAIR_UNSORTED;
@@ -109,7 +116,7 @@ void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
         uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
         if (y0 == y1) continue;
         timer_.begin(cmd, "strands");
-        strands_.record_band(cmd, frame_, settings_.hair ? *gpu_ : empty_, shadow_, surface_depth_, y0, y1, b,
+        strands_.record_band(cmd, frame_, *gpu_, settings_.hair ? camera_list() : nullptr, surface_depth_, y0, y1, b,
                              hair_method());
         timer_.end(cmd);
         timer_.begin(cmd, "resolve");
@@ -184,7 +191,15 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     ctx_->run([&](VkCommandBuffer cmd) {
         timer_.begin_frame(cmd);
         if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, *gpu_);
-        shadow_.record_hair(cmd, timer_, frame_, *gpu_,
+        std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
+        if (lod_ && settings_.hair) {
+            timer_.begin(cmd, "lod");
+            const bool thin_lights = settings_.hair_shadow_mode == HairShadowMode::dom;
+            for (uint32_t v = 0; v <= scene_.lights.size(); ++v) lod_->record(cmd, frame_, *gpu_, v, settings_.lod_px, v == 0 || thin_lights);
+            for (uint32_t i = 0; i < scene_.lights.size(); ++i) light_lists[i] = &lod_->list(1 + i);
+            timer_.end(cmd);
+        }
+        shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
                             !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
                             : settings_.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
                                                                                : FF_HAIR_SHADOWS_BINARY);
@@ -241,6 +256,25 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         stats->bands = bands_;
         stats->retries = retries;
         stats->pool_bytes = strands_.nodes.size;
+        if (lod_ && settings_.hair) {
+            LodCounts c = lod_->counts(0);
+            stats->lod_strands = c.strands;
+            stats->lod_culled = c.culled;
+            stats->lod_thinned = c.thinned;
+            stats->lod_segments = c.segments;
+            stats->lod_simplified = c.simplified;
+            for (uint32_t v = 1; v <= scene_.lights.size(); ++v) {
+                LodCounts l = lod_->counts(v);
+                stats->shadow_lod_strands += l.strands;
+                stats->shadow_lod_culled += l.culled;
+                stats->shadow_lod_thinned += l.thinned;
+                stats->shadow_lod_segments += l.segments;
+                stats->shadow_lod_simplified += l.simplified;
+            }
+        } else {
+            stats->lod_strands = gpu_->drawn_strand_count;
+            stats->lod_segments = gpu_->segment_count;
+        }
         for (uint32_t b = 0; b < bands_; ++b) {
             const uint32_t* c = counters + b * FF_STAT_COUNT;
             stats->fragments += std::min<uint64_t>(c[FF_STAT_FRAGMENTS], strands_.capacity);

@@ -9,6 +9,7 @@
 #include "render/resolve_pass.h"
 #include "render/shadow_pass.h"
 #include "render/strand_pass.h"
+#include "render/lod_pass.h"
 #include "render/raytrace_pass.h"
 #include "render/surface_pass.h"
 
@@ -46,12 +47,13 @@ private:
     Scene scene_;
     RenderSettings settings_;
     std::shared_ptr<const GpuScene> gpu_;
-    GpuScene empty_;  // no strands: what the strand pass sees with settings.hair off
     ShadowPass shadow_;
     SurfacePass surface_;
     StrandPass strands_;
     ResolvePass resolve_;
-    std::optional<RaytracePass> raytrace_;  // created on first use of Method::raytrace
+    std::optional<RaytracePass> raytrace_;
+    std::optional<LodPass> lod_;  // with settings.lod
+    const DrawList* camera_list() const;  // created on first use of Method::raytrace
     vk::Timer timer_;
     vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
     bool mesh_shadows_valid_ = false;

@@ -41,6 +41,11 @@ struct RenderSettings {
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
     float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
     bool hair = true;                // draw the strands at all
+    // Level of detail (README "Level of detail"): per view, strands outside it are culled, strands
+    // projected thinner than lod_px are stochastically thinned and widened, and polylines are
+    // simplified to within lod_px / 2. One setting, in pixels (texels for shadow buffers).
+    bool lod = true;
+    float lod_px = 0.5f;
     bool spatial_order = true;       // submit strands in Morton order (speed only; tests turn it off)
 };
 
@@ -60,6 +65,11 @@ struct FrameStats {
     uint32_t bands = 1;                  // screen bands the strand pass was split into
     uint64_t pool_bytes = 0;             // size of the fragment node pool
     uint32_t retries = 0;                // strand passes re-run with more bands after an overflow
+    // Level of detail, camera view and all light views summed (drawn / culled / thinned strands,
+    // drawn / simplified-away segments).
+    uint64_t lod_strands = 0, lod_culled = 0, lod_thinned = 0, lod_segments = 0, lod_simplified = 0;
+    uint64_t shadow_lod_strands = 0, shadow_lod_culled = 0, shadow_lod_thinned = 0, shadow_lod_segments = 0,
+             shadow_lod_simplified = 0;
 };
 
 }  // namespace ff

@@ -49,7 +49,7 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                             3 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -118,15 +118,17 @@ void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
 }
 
 void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                             uint32_t mode) {
+                             const std::vector<const DrawList*>& lists, uint32_t mode) {
+    FF_CHECK(lists.size() >= lights);
     FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
     const bool draw = mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0;
     const uint32_t groups = std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
     auto dispatch_all = [&](uint32_t map_mode) {
-        hair_.bind(cmd, {{&frame}, {&scene.points}, {&scene.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
-                         {&scene.strand_segments}});
         for (uint32_t i = 0; i < lights; ++i) {
-            uint32_t push[3] = {i, scene.drawn_strand_count, map_mode};
+            const DrawList& l = *lists[i];
+            hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
+                             {&l.strands}, {&l.counts}});
+            uint32_t push[3] = {i, l.capacity_strands, map_mode};
             hair_.push(cmd, push, sizeof(push));
             vkCmdDispatch(cmd, groups, 1, 1);
         }

@@ -18,8 +18,9 @@ public:
     // Hair depth maps, deep opacity maps (mode FF_HAIR_SHADOWS_DOM) and the composite buffer. The
     // composite holds hair only in the binary mode; otherwise it is the hairless map (with deep
     // opacity maps the hair's shadow is the separate transmittance).
+    // lists[i]: light i's draw list (full detail, or the level-of-detail pass's).
     void record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                     uint32_t mode);
+                     const std::vector<const DrawList*>& lists, uint32_t mode);
 
     vk::Buffer mesh_depth, hair_depth, composite;
     vk::Buffer opacity;  // deep opacity layers: [light][layer][texel] optical depth (fixed point)

@@ -26,7 +26,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.nodes = std::move(n);
     p.stats = std::move(s);
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 9; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
     types.resize(1);
@@ -59,19 +59,19 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
 }
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
-                             const ShadowPass& shadow, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
+                             const DrawList* list, const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1,
                              uint32_t stats_slot, uint32_t method) {
     FF_CHECK(stats_slot < max_bands && y0 < y1 && y1 <= height);
     VkDeviceSize row = VkDeviceSize(width) * sizeof(uint32_t);
     vkCmdFillBuffer(cmd, heads.handle, y0 * row, (y1 - y0) * row, FF_NIL);
     vkCmdFillBuffer(cmd, stats.handle, VkDeviceSize(stats_slot) * FF_STAT_COUNT * 4, FF_STAT_COUNT * 4, 0);
     vk::barrier(cmd);  // cleared heads and counters before the appends
-    if (scene.segment_count > 0) {
-        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&intensity}, {&surface_depth},
-                             {&heads}, {&nodes}, {&stats}});
-        uint32_t push[6] = {scene.segment_count, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
+    if (list && list->capacity_segments > 0) {
+        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list->segments}, {&intensity},
+                             {&surface_depth}, {&heads}, {&nodes}, {&stats}, {&list->counts}});
+        uint32_t push[6] = {list->capacity_segments, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
         pipeline_.push(cmd, push, sizeof(push));
-        uint32_t groups = std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+        uint32_t groups = std::min<uint32_t>((list->capacity_segments + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
         vkCmdDispatch(cmd, groups, 1, 1);
     }
     vk::barrier(cmd);  // the resolve reads the finished lists

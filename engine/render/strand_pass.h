@@ -17,7 +17,8 @@ public:
                                      uint32_t max_bands);
     // Clears the band's list heads and counters and builds its lists. stats_slot selects this band's
     // FF_STAT_COUNT counters in `stats`.
-    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const ShadowPass& shadow,
+    // list: the camera's draw list; nullptr draws no hair (the band is still cleared).
+    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                      const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                      uint32_t method);  // FF_HAIR_*
 

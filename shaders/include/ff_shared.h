@@ -102,6 +102,26 @@ FF_STRUCT(GpuBvhNode) {
 #define FF_SEG_TIP 0x80000000u
 #define FF_SEG_STRAND_MASK 0x3fffffffu
 
+// A segment as drawn from one view (camera or light): its two points and their neighbours along the
+// (possibly simplified) strand, for mitred joints. Built once for full detail, or per view by the
+// level-of-detail pass (shaders/lod.comp), which drops, widens and simplifies strands.
+// 16 bytes: x = point a; y = strand index | FF_SEG_ROOT | FF_SEG_TIP; z = (b - a) | (a - previous) << 8 |
+// (next - b) << 16 (previous = a at a root, next = b at a tip; simplification skips at most 16 points);
+// w = floatBitsToUint(width scale).
+FF_STRUCT(GpuDrawSegment) {
+    uvec4 v;
+};
+// The draw list's counts live in a small buffer (FF_LOD_COUNT uints) beside it, written by the LOD
+// pass on the device, so passes that consume a list read its length there.
+
+// Level-of-detail counters, per view (FF_LOD_COUNT uints each).
+#define FF_LOD_SEGMENTS 0      // draw segments written
+#define FF_LOD_STRANDS 1       // strands drawn
+#define FF_LOD_CULLED 2        // strands outside the view
+#define FF_LOD_THINNED 3       // strands dropped by stochastic simplification
+#define FF_LOD_SIMPLIFIED 4    // segments removed by polyline simplification
+#define FF_LOD_COUNT 8
+
 FF_STRUCT(GpuHairMaterial) {
     vec4 ambient;   // rgb = Ka
     vec4 specular;  // rgb = Ks, w = shininess n
@@ -138,6 +158,7 @@ static_assert(sizeof(GpuFrame) == 80 + 16 * 5 + 112 * FF_MAX_LIGHTS);
 static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuHairMaterial) == 48);
 static_assert(sizeof(GpuFragment) == 16);
+static_assert(sizeof(GpuDrawSegment) == 16);
 }  // namespace ff::gpu
 #endif
 

@@ -3,6 +3,14 @@
 #ifndef FF_STRAND_GEOMETRY_GLSL
 #define FF_STRAND_GEOMETRY_GLSL
 
+// A draw-list segment's points: previous, a, b, next (see GpuDrawSegment).
+void draw_points(GpuDrawSegment d, out uint prev, out uint a, out uint b, out uint next) {
+    a = d.v.x;
+    b = a + (d.v.z & 0xffu);
+    prev = a - ((d.v.z >> 8) & 0xffu);
+    next = b + ((d.v.z >> 16) & 0xffu);
+}
+
 // Unit tangents (root to tip) at the segment's two ends: the segment's own direction averaged
 // with its neighbour's, so shading is continuous across joints. t is the segment's own tangent.
 void segment_tangents(uvec2 seg, vec3 t, out vec3 tan0, out vec3 tan1) {

@@ -57,9 +57,11 @@ inline Scene matte_scene(const CameraDesc& cam) {
     return s;
 }
 
+// Full detail (no level of detail): the analytic tests measure individual strands exactly.
 inline RenderSettings fast_settings() {
     RenderSettings r;
     r.shadow_res = 256;
+    r.lod = false;
     return r;
 }
 

@@ -1,0 +1,147 @@
+#version 460
+// Level of detail for one view (the camera, or a light's shadow buffer): one thread per strand
+// builds that view's draw list, modelling no more than the view needs (README "Level of detail"):
+//  - culling: a strand whose projected points (widened by its width) all lie outside the view costs
+//    nothing;
+//  - stochastic simplification (Cook, Halstead, Planck & Ryu 2007): a strand projected thinner than
+//    `lod_px` is kept with probability f = width / lod_px, decided by a fixed per-strand random key
+//    (key < f), and kept strands are widened by 1 / f, so expected coverage and colour are preserved.
+//    The kept set only shrinks as f falls: what is drawn far away is a subset of what is drawn near,
+//    and strands leave one at a time as the view recedes rather than all at once;
+//  - polyline simplification: interior points are dropped while every dropped point stays within
+//    lod_px / 2 of the simplified line in the view.
+// Strands crossing the near plane are kept whole. Thinning is applied where coverage is what counts
+// (the camera, deep opacity maps); the binary shadow buffer marks a whole texel for any strand, so
+// thinning would lighten it: its views are only culled and simplified.
+#extension GL_GOOGLE_include_directive : require
+#include "ff_shared.h"
+#include "frame.glsl"
+#include "camera.glsl"
+
+layout(local_size_x = FF_LINEAR_GROUP) in;
+layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = 2, std430) readonly buffer StrandSegs { uvec2 strand_segments[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = 4, std430) writeonly buffer Draw { GpuDrawSegment draw[]; };
+layout(set = 0, binding = 5, std430) writeonly buffer DrawStrands { uvec2 draw_strands[]; };
+layout(set = 0, binding = 6, std430) buffer Counters { uint counters[]; };
+layout(push_constant) uniform Push {
+    uint strand_count;
+    uint view;         // 0: camera; 1 + i: light i
+    float lod_px;      // the screen-space error setting, in the view's pixels (texels for a light)
+    uint thin;         // 1: stochastic thinning (coverage-preserving views only), 0: culling and simplification
+} pc;
+
+float shadow_texel(uint i) { return 0.0; }
+#include "shadow.glsl"
+
+const float NEAR = 1e-4;
+
+// (x, y) in the view's pixels, pixels per world unit at p, and whether p is in front of the view.
+vec4 view_project(vec3 p) {
+    if (pc.view == 0u) {
+        vec3 s = camera_project(frame.camera, p);
+        return vec4(s.xy, camera_pixels_per_unit(frame.camera, max(s.z, NEAR)), s.z > NEAR ? 1.0 : 0.0);
+    }
+    GpuLight L = frame.lights[pc.view - 1u];
+    vec4 q = light_project(L, p);
+    float res = float(L.shadow.y);
+    bool front = uint(L.origin.w) != FF_LIGHT_SPOT || q.w > L.depth.x;
+    return vec4((q.xy * 0.5 + 0.5) * res, 1.0 / light_texel_size(L, max(q.w, 1e-6)), front ? 1.0 : 0.0);
+}
+
+vec2 view_size() {
+    if (pc.view == 0u) return vec2(frame.camera.size.xy);
+    return vec2(float(frame.lights[pc.view - 1u].shadow.y));
+}
+
+uint hash(uint x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// Distance from p to the segment a-b (2D).
+float segment_distance(vec2 p, vec2 a, vec2 b) {
+    vec2 ab = b - a;
+    float t = dot(ab, ab) > 0.0 ? clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0) : 0.0;
+    return length(p - (a + t * ab));
+}
+
+// The next kept point after `anchor` (greedy: as far as every skipped point stays within tol).
+// Looks at most 16 points ahead so long polylines stay linear in cost.
+uint next_kept(uint anchor, uint last, float tol, bool simplify) {
+    if (!simplify || anchor + 1u >= last) return anchor + 1u;
+    vec2 a = view_project(points[anchor].xyz).xy;
+    uint best = anchor + 1u;
+    for (uint j = anchor + 2u; j <= last && j <= anchor + 16u; ++j) {
+        vec2 b = view_project(points[j].xyz).xy;
+        bool ok = true;
+        for (uint m = anchor + 1u; m < j && ok; ++m) ok = segment_distance(view_project(points[m].xyz).xy, a, b) <= tol;
+        if (!ok) break;
+        best = j;
+    }
+    return best;
+}
+
+void main() {
+    for (uint k = gl_GlobalInvocationID.x; k < pc.strand_count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+        uvec2 range = strand_segments[k];
+        uvec2 first_seg = segments[range.x];
+        uint strand = first_seg.y & FF_SEG_STRAND_MASK;
+        uint p0 = first_seg.x, p1 = first_seg.x + range.y;  // points p0..p1
+
+        // Culling and the view's scale, over the strand's points.
+        vec2 lo = vec2(1e30), hi = vec2(-1e30);
+        bool all_front = true;
+        float max_w = 0.0;
+        for (uint i = p0; i <= p1; ++i) {
+            vec4 q = view_project(points[i].xyz);
+            all_front = all_front && q.w > 0.0;
+            float w = points[i].w * q.z;
+            max_w = max(max_w, w);
+            lo = min(lo, q.xy);
+            hi = max(hi, q.xy);
+        }
+        vec2 size = view_size();
+        float margin = 0.5 * max_w + 2.0;
+        if (all_front && (hi.x < -margin || hi.y < -margin || lo.x > size.x + margin || lo.y > size.y + margin)) {
+            atomicAdd(counters[FF_LOD_CULLED], 1u);
+            continue;
+        }
+        float scale = 1.0;
+        bool simplify = all_front && pc.lod_px > 0.0;
+        if (simplify && pc.thin != 0u) {
+            vec4 root = view_project(points[p0].xyz);
+            float f = min(1.0, points[p0].w * root.z / pc.lod_px);
+            float key = float(hash(strand * 0x9e3779b9u + 0x632be5abu) >> 8) * (1.0 / 16777216.0);
+            if (key >= f) {
+                atomicAdd(counters[FF_LOD_THINNED], 1u);
+                continue;
+            }
+            scale = 1.0 / f;
+        }
+        // Count the kept segments, allocate them, then write them (with each one's neighbours).
+        float tol = 0.5 * pc.lod_px;
+        uint n = 0u;
+        for (uint a = p0; a < p1; a = next_kept(a, p1, tol, simplify)) n++;
+        uint base = atomicAdd(counters[FF_LOD_SEGMENTS], n);
+        uint slot = atomicAdd(counters[FF_LOD_STRANDS], 1u);
+        if (range.y > n) atomicAdd(counters[FF_LOD_SIMPLIFIED], range.y - n);
+        draw_strands[slot] = uvec2(base, n);
+        uint prev = p0, a = p0, i = 0u;
+        while (a < p1) {
+            uint b = next_kept(a, p1, tol, simplify);
+            uint next = b < p1 ? next_kept(b, p1, tol, simplify) : b;
+            uint flags = (a == p0 ? FF_SEG_ROOT : 0u) | (b == p1 ? FF_SEG_TIP : 0u);
+            draw[base + i] = GpuDrawSegment(uvec4(a, strand | flags, (b - a) | ((a - prev) << 8) | ((next - b) << 16),
+                                                  floatBitsToUint(scale)));
+            prev = a;
+            a = b;
+            i++;
+        }
+    }
+}
