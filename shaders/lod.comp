@@ -72,12 +72,12 @@ float segment_distance(vec2 p, vec2 a, vec2 b) {
 }
 
 // The next kept point after `anchor` (greedy: as far as every skipped point stays within tol).
-// Looks at most 16 points ahead so long polylines stay linear in cost.
+// Looks at most 8 points ahead so long polylines stay linear in cost.
 uint next_kept(uint anchor, uint last, float tol, bool simplify) {
     if (!simplify || anchor + 1u >= last) return anchor + 1u;
     vec2 a = view_project(points[anchor].xyz).xy;
     uint best = anchor + 1u;
-    for (uint j = anchor + 2u; j <= last && j <= anchor + 16u; ++j) {
+    for (uint j = anchor + 2u; j <= last && j <= anchor + 8u; ++j) {
         vec2 b = view_project(points[j].xyz).xy;
         bool ok = true;
         for (uint m = anchor + 1u; m < j && ok; ++m) ok = segment_distance(view_project(points[m].xyz).xy, a, b) <= tol;
@@ -85,6 +85,12 @@ uint next_kept(uint anchor, uint last, float tol, bool simplify) {
         best = j;
     }
     return best;
+}
+
+// A strand not drawn in this view: empty slots, an empty range.
+void drop(uint k, uvec2 range) {
+    for (uint i = 0u; i < range.y; ++i) draw[range.x + i] = GpuDrawSegment(uvec4(0u));
+    draw_strands[k] = uvec2(range.x, 0u);
 }
 
 void main() {
@@ -110,6 +116,7 @@ void main() {
         float margin = 0.5 * max_w + 2.0;
         if (all_front && (hi.x < -margin || hi.y < -margin || lo.x > size.x + margin || lo.y > size.y + margin)) {
             atomicAdd(counters[FF_LOD_CULLED], 1u);
+            drop(k, range);
             continue;
         }
         float scale = 1.0;
@@ -120,28 +127,29 @@ void main() {
             float key = float(hash(strand * 0x9e3779b9u + 0x632be5abu) >> 8) * (1.0 / 16777216.0);
             if (key >= f) {
                 atomicAdd(counters[FF_LOD_THINNED], 1u);
+                drop(k, range);
                 continue;
             }
             scale = 1.0 / f;
         }
-        // Count the kept segments, allocate them, then write them (with each one's neighbours).
+        // The strand keeps its slots of the full list (no allocation, no second pass): the kept
+        // segments first, then empty slots (width scale 0) that the strand pass skips.
         float tol = 0.5 * pc.lod_px;
-        uint n = 0u;
-        for (uint a = p0; a < p1; a = next_kept(a, p1, tol, simplify)) n++;
-        uint base = atomicAdd(counters[FF_LOD_SEGMENTS], n);
-        uint slot = atomicAdd(counters[FF_LOD_STRANDS], 1u);
-        if (range.y > n) atomicAdd(counters[FF_LOD_SIMPLIFIED], range.y - n);
-        draw_strands[slot] = uvec2(base, n);
-        uint prev = p0, a = p0, i = 0u;
+        uint prev = p0, a = p0, n = 0u;
         while (a < p1) {
             uint b = next_kept(a, p1, tol, simplify);
             uint next = b < p1 ? next_kept(b, p1, tol, simplify) : b;
             uint flags = (a == p0 ? FF_SEG_ROOT : 0u) | (b == p1 ? FF_SEG_TIP : 0u);
-            draw[base + i] = GpuDrawSegment(uvec4(a, strand | flags, (b - a) | ((a - prev) << 8) | ((next - b) << 16),
-                                                  floatBitsToUint(scale)));
+            draw[range.x + n] = GpuDrawSegment(uvec4(a, strand | flags, (b - a) | ((a - prev) << 8) | ((next - b) << 16),
+                                                     floatBitsToUint(scale)));
             prev = a;
             a = b;
-            i++;
+            n++;
         }
+        for (uint i = n; i < range.y; ++i) draw[range.x + i] = GpuDrawSegment(uvec4(0u));
+        draw_strands[k] = uvec2(range.x, n);
+        atomicAdd(counters[FF_LOD_SEGMENTS], n);
+        atomicAdd(counters[FF_LOD_STRANDS], 1u);
+        if (range.y > n) atomicAdd(counters[FF_LOD_SIMPLIFIED], range.y - n);
     }
 }

@@ -20,7 +20,6 @@ layout(set = 0, binding = 3, std430) buffer Hair { uint hair_depth[]; };
 layout(set = 0, binding = 4, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 5, std430) buffer Opacity { uint dom[]; };
 layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };  // per strand: (first, count) in the draw list
-layout(set = 0, binding = 7, std430) readonly buffer DrawCounts { uint draw_counts[]; };  // FF_LOD_*
 layout(push_constant) uniform Push { uint light; uint strand_count; uint mode; } pc;
 
 float shadow_texel(uint i) { return 0.0; }
@@ -139,8 +138,7 @@ void draw_segment(uint s, inout Run run) {
 
 void main() {
     // One thread per strand, its segments in order (grid-stride: dispatches are capped at 65535 groups).
-    uint count = min(draw_counts[FF_LOD_STRANDS], pc.strand_count);
-    for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+    for (uint k = gl_GlobalInvocationID.x; k < pc.strand_count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         uvec2 range = strand_segments[k];
         Run run;
         run.m = 0;

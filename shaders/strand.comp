@@ -22,7 +22,6 @@ layout(set = 0, binding = 5, std430) readonly buffer SurfDepth { float surface_d
 layout(set = 0, binding = 6, std430) buffer Heads { uint heads[]; };
 layout(set = 0, binding = 7, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
 layout(set = 0, binding = 8, std430) buffer Stats { uint stats[]; };
-layout(set = 0, binding = 9, std430) readonly buffer DrawCounts { uint draw_counts[]; };  // FF_LOD_*
 layout(push_constant) uniform Push {
     uint segment_count;
     uint band_y0;
@@ -68,6 +67,7 @@ void draw_segment(uint s) {
     bool tip = (seg.v.y & FF_SEG_TIP) != 0u;
     vec4 P0 = points[i0], P1 = points[i1];
     float widen = uintBitsToFloat(seg.v.w);  // level of detail: kept strands are widened
+    if (!(widen > 0.0)) return;               // an empty slot of the draw list
     P0.w *= widen;
     P1.w *= widen;
     vec3 d3 = P1.xyz - P0.xyz;
@@ -164,7 +164,6 @@ void draw_segment(uint s) {
 
 void main() {
     // Grid-stride loop: dispatches are capped at 65535 groups.
-    uint count = min(draw_counts[FF_LOD_SEGMENTS], pc.segment_count);
-    for (uint s = gl_GlobalInvocationID.x; s < count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
+    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
         draw_segment(s);
 }

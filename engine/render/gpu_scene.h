@@ -10,9 +10,9 @@
 namespace ff {
 
 // A Vulkan acceleration structure and the buffer that holds it.
-// A list of strand segments as drawn from one view (GpuDrawSegment), the per-strand ranges in it, and
-// its counts (FF_LOD_COUNT uints: segments, strands, ...). The full-detail list belongs to the scene;
-// the level-of-detail pass writes one per view.
+// A list of strand segments as drawn from one view (GpuDrawSegment, the full list's layout with empty
+// slots), the per-strand (first, count) ranges in it, and its statistics (FF_LOD_COUNT uints). The
+// full-detail list belongs to the scene; the level-of-detail pass writes one per view.
 struct DrawList {
     vk::Buffer segments, strands, counts;
     uint32_t capacity_segments = 0, capacity_strands = 0;

@@ -49,7 +49,7 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                             3 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -127,7 +127,7 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
         for (uint32_t i = 0; i < lights; ++i) {
             const DrawList& l = *lists[i];
             hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
-                             {&l.strands}, {&l.counts}});
+                             {&l.strands}});
             uint32_t push[3] = {i, l.capacity_strands, map_mode};
             hair_.push(cmd, push, sizeof(push));
             vkCmdDispatch(cmd, groups, 1, 1);

@@ -26,7 +26,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.nodes = std::move(n);
     p.stats = std::move(s);
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 9; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
     types.resize(1);
@@ -68,7 +68,7 @@ void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const
     vk::barrier(cmd);  // cleared heads and counters before the appends
     if (list && list->capacity_segments > 0) {
         pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list->segments}, {&intensity},
-                             {&surface_depth}, {&heads}, {&nodes}, {&stats}, {&list->counts}});
+                             {&surface_depth}, {&heads}, {&nodes}, {&stats}});
         uint32_t push[6] = {list->capacity_segments, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
         pipeline_.push(cmd, push, sizeof(push));
         uint32_t groups = std::min<uint32_t>((list->capacity_segments + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);

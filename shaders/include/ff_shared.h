@@ -111,8 +111,9 @@ FF_STRUCT(GpuBvhNode) {
 FF_STRUCT(GpuDrawSegment) {
     uvec4 v;
 };
-// The draw list's counts live in a small buffer (FF_LOD_COUNT uints) beside it, written by the LOD
-// pass on the device, so passes that consume a list read its length there.
+// A draw list has the full list's layout: strand k owns the same slots, its kept segments first and
+// then empty slots (all zero: width scale 0) that consumers skip. So no pass needs the list's
+// length, and the level-of-detail pass needs no allocation.
 
 // Level-of-detail counters, per view (FF_LOD_COUNT uints each).
 #define FF_LOD_SEGMENTS 0      // draw segments written
