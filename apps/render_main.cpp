@@ -35,6 +35,9 @@ static const char* usage =
     "                           dom (deep opacity maps: fractional hair shadows) or none\n"
     "  --dom-layers N           deep opacity layers (default 4)\n"
     "  --dom-spacing S          deep opacity layer spacing, world units (default: hair bounds diagonal / 2N)\n"
+    "  --lod on|off             level of detail (default on): cull, thin and simplify strands per view\n"
+    "  --lod-px E               level-of-detail error, pixels (default 0.5): strands thinner are thinned\n"
+    "                           stochastically and widened; polylines simplified to within E / 2\n"
     "  --no-hair                render the hairless scene only\n"
     "  --frames N               render N frames; N > 1 reports per-pass medians of frames 2..N\n"
     "  --stats FILE             write per-pass GPU milliseconds and counts as JSON\n"
@@ -72,7 +75,11 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
           << ", \"strands\": " << s.strands << ", \"segments\": " << s.segments << ",\n  \"fragments\": " << s.fragments
           << ", \"depth_culled\": " << s.depth_culled << ", \"pool_overflow\": " << s.pool_overflow
           << ", \"pixel_overflow\": " << s.pixel_overflow << ", \"max_list\": " << s.max_list << ",\n  \"bands\": "
-          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << "\n}\n";
+          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << ",\n  \"lod\": {\"strands\": "
+          << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
+          << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "},\n  \"shadow_lod\": {\"strands\": "
+          << s.shadow_lod_strands << ", \"culled\": " << s.shadow_lod_culled << ", \"thinned\": " << s.shadow_lod_thinned
+          << ", \"segments\": " << s.shadow_lod_segments << ", \"simplified\": " << s.shadow_lod_simplified << "}\n}\n";
         if (!f) return fail(path + ": write failed");
     }
     std::error_code ec;
@@ -183,6 +190,17 @@ int main(int argc, char** argv) {
             float f = v ? std::strtof(v, &end) : 0.0f;
             if (!v || *end || !(f > 0.0f) || !std::isfinite(f)) return bad("--dom-spacing: expects a positive number (world units)");
             settings.dom_spacing = f;
+        } else if (a == "--lod") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m != "on" && m != "off") return bad("--lod: expects on or off, got '" + m + "'");
+            settings.lod = m == "on";
+        } else if (a == "--lod-px") {
+            const char* v = value();
+            char* end = nullptr;
+            float f = v ? std::strtof(v, &end) : 0.0f;
+            if (!v || *end || !(f > 0.0f) || !(f <= 64.0f)) return bad("--lod-px: expects a number in (0, 64]");
+            settings.lod_px = f;
         } else if (a == "--no-hair") {
             settings.hair = false;
         } else if (a == "--frames") {
@@ -265,6 +283,12 @@ int main(int argc, char** argv) {
 
     for (auto& [name, ms] : stats.passes) say("  " + name + ": " + std::to_string(ms) + " ms");
     say("  gpu total: " + std::to_string(stats.gpu_ms) + " ms, wall " + std::to_string(stats.wall_ms) + " ms");
+    if (stats.segments > 0 && settings.lod && settings.hair && settings.method != Method::raytrace)
+        say("  lod: camera " + std::to_string(stats.lod_strands) + " strands / " + std::to_string(stats.lod_segments) +
+            " segments drawn, " + std::to_string(stats.lod_culled) + " culled, " + std::to_string(stats.lod_thinned) +
+            " thinned, " + std::to_string(stats.lod_simplified) + " segments simplified away; lights " +
+            std::to_string(stats.shadow_lod_strands) + " strands / " + std::to_string(stats.shadow_lod_segments) +
+            " segments");
     if (stats.segments > 0) {
         say("  fragments: " + std::to_string(stats.fragments) + " stored (" + std::to_string(stats.pool_bytes >> 20) +
             " MiB pool, " + std::to_string(stats.bands) + " band(s)), " + std::to_string(stats.depth_culled) +

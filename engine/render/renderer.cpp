@@ -99,6 +99,16 @@ void Renderer::set_camera(const CameraDesc& camera) {
     scene_.camera = camera;
 }
 
+std::vector<uint32_t> Renderer::drawn_strands(uint32_t view) const {
+    const DrawList& l = lod_ ? lod_->list(view) : gpu_->full;
+    std::vector<glm::uvec2> ranges(l.capacity_strands);
+    if (!ranges.empty()) vk::download(*ctx_, l.strands, ranges.data(), ranges.size() * sizeof(glm::uvec2));
+    std::vector<uint32_t> kept;
+    for (uint32_t k = 0; k < ranges.size(); ++k)
+        if (ranges[k].y > 0) kept.push_back(k);
+    return kept;
+}
+
 const DrawList* Renderer::camera_list() const { return lod_ ? &lod_->list(0) : &gpu_->full; }
 
 uint32_t Renderer::hair_method() const {

@@ -36,6 +36,9 @@ public:
     const GpuScene& gpu_scene() const { return *gpu_; }
     std::shared_ptr<const GpuScene> shared_gpu_scene() const { return gpu_; }
     bool ray_query() const { return surface_.ray_query; }
+    // After render(): the strands (indices in GPU order) the level-of-detail pass kept in a view
+    // (0 = camera, 1 + i = light i); every drawn strand without level of detail. For tests and tools.
+    std::vector<uint32_t> drawn_strands(uint32_t view) const;
 
 private:
     Renderer() = default;
