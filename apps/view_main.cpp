@@ -56,6 +56,7 @@ const char* keys_help =
     "mouse: left drag orbit, middle drag or shift+left drag pan, wheel zoom\n"
     "R reset to the scene camera     F frame the scene bounds\n"
     "B surfaces bvh/rayquery         H hair on/off          S hair shadows on/off\n"
+    "D hair shadows binary/dom       L level of detail on/off\n"
     "[ ] shadow resolution / and x2 (256..4096)              P PCF size 1,3,5,7\n"
     "K per-pixel limit 8,16,32,64    F12 or C screenshot    Tab panel on/off\n"
     "? this help                     Esc quit\n";
@@ -366,6 +367,14 @@ void Viewer::on_key(int key, int action, int mods) {
             break;
         case GLFW_KEY_H: if (!repeat) { settings_.hair = !settings_.hair; settings_changed(); } break;
         case GLFW_KEY_S: if (!repeat) { settings_.hair_shadows = !settings_.hair_shadows; settings_changed(); } break;
+        case GLFW_KEY_L: if (!repeat) { settings_.lod = !settings_.lod; settings_changed(); } break;
+        case GLFW_KEY_D:
+            if (!repeat) {
+                settings_.hair_shadow_mode = settings_.hair_shadow_mode == HairShadowMode::dom ? HairShadowMode::binary
+                                                                                               : HairShadowMode::dom;
+                settings_changed();
+            }
+            break;
         case GLFW_KEY_LEFT_BRACKET:
             if (settings_.shadow_res > 256) {
                 settings_.shadow_res = std::max(256u, settings_.shadow_res / 2);
@@ -535,6 +544,11 @@ void Viewer::draw_panel() {
         }
         ImGui::Text("%llu triangles, %llu strands, %llu segments", (unsigned long long)s.triangles,
                     (unsigned long long)s.strands, (unsigned long long)s.segments);
+        if (settings_.lod)
+            ImGui::Text("lod: %llu strands / %llu segments drawn, %llu culled, %llu thinned, %llu simplified",
+                        (unsigned long long)s.lod_strands, (unsigned long long)s.lod_segments,
+                        (unsigned long long)s.lod_culled, (unsigned long long)s.lod_thinned,
+                        (unsigned long long)s.lod_simplified);
         ImGui::Text("%llu fragments, longest list %llu, %u band(s)", (unsigned long long)s.fragments,
                     (unsigned long long)s.max_list, s.bands);
         ImGui::Text("pixel overflow %llu, pool overflow %llu", (unsigned long long)s.pixel_overflow,
@@ -561,6 +575,13 @@ void Viewer::draw_panel() {
         if (ImGui::Checkbox("hair (H)", &settings_.hair)) settings_changed();
         ImGui::SameLine();
         if (ImGui::Checkbox("hair shadows (S)", &settings_.hair_shadows)) settings_changed();
+        bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
+        if (ImGui::Checkbox("deep opacity (D)", &dom)) {
+            settings_.hair_shadow_mode = dom ? HairShadowMode::dom : HairShadowMode::binary;
+            settings_changed();
+        }
+        ImGui::SameLine();
+        if (ImGui::Checkbox("level of detail (L)", &settings_.lod)) settings_changed();
         auto choose = [&](const char* label, uint32_t& value, std::initializer_list<uint32_t> list) {
             std::string current = std::to_string(value);
             ImGui::SetNextItemWidth(90.0f);
