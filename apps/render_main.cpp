@@ -286,9 +286,11 @@ int main(int argc, char** argv) {
     if (stats.segments > 0 && settings.lod && settings.hair && settings.method != Method::raytrace)
         say("  lod: camera " + std::to_string(stats.lod_strands) + " strands / " + std::to_string(stats.lod_segments) +
             " segments drawn, " + std::to_string(stats.lod_culled) + " culled, " + std::to_string(stats.lod_thinned) +
-            " thinned, " + std::to_string(stats.lod_simplified) + " segments simplified away; lights " +
-            std::to_string(stats.shadow_lod_strands) + " strands / " + std::to_string(stats.shadow_lod_segments) +
-            " segments");
+            " thinned, " + std::to_string(stats.lod_simplified) + " segments simplified away; lights: " +
+            (settings.hair_shadows && settings.hair_shadow_mode == HairShadowMode::dom
+                 ? std::to_string(stats.shadow_lod_strands) + " strands / " + std::to_string(stats.shadow_lod_segments) +
+                       " segments"
+                 : std::string("full detail (the binary buffer is not coverage-based)")));
     if (stats.segments > 0) {
         say("  fragments: " + std::to_string(stats.fragments) + " stored (" + std::to_string(stats.pool_bytes >> 20) +
             " MiB pool, " + std::to_string(stats.bands) + " band(s)), " + std::to_string(stats.depth_culled) +

@@ -71,22 +71,6 @@ float segment_distance(vec2 p, vec2 a, vec2 b) {
     return length(p - (a + t * ab));
 }
 
-// The next kept point after `anchor` (greedy: as far as every skipped point stays within tol).
-// Looks at most 8 points ahead so long polylines stay linear in cost.
-uint next_kept(uint anchor, uint last, float tol, bool simplify) {
-    if (!simplify || anchor + 1u >= last) return anchor + 1u;
-    vec2 a = view_project(points[anchor].xyz).xy;
-    uint best = anchor + 1u;
-    for (uint j = anchor + 2u; j <= last && j <= anchor + 8u; ++j) {
-        vec2 b = view_project(points[j].xyz).xy;
-        bool ok = true;
-        for (uint m = anchor + 1u; m < j && ok; ++m) ok = segment_distance(view_project(points[m].xyz).xy, a, b) <= tol;
-        if (!ok) break;
-        best = j;
-    }
-    return best;
-}
-
 // A strand not drawn in this view: empty slots, an empty range.
 void drop(uint k, uvec2 range) {
     for (uint i = 0u; i < range.y; ++i) draw[range.x + i] = GpuDrawSegment(uvec4(0u));
@@ -134,16 +118,43 @@ void main() {
         }
         // The strand keeps its slots of the full list (no allocation, no second pass): the kept
         // segments first, then empty slots (width scale 0) that the strand pass skips.
+        // One streaming pass over the points, each projected once: point i is dropped when it lies
+        // within lod_px / 2 of the line from the last kept point to point i + 1 (at most 8 in a row,
+        // which also bounds the accumulated deviation). A kept point completes the segment before
+        // the previous one, which is written then, now that its next point is known.
         float tol = 0.5 * pc.lod_px;
-        uint prev = p0, a = p0, n = 0u;
-        while (a < p1) {
-            uint b = next_kept(a, p1, tol, simplify);
-            uint next = b < p1 ? next_kept(b, p1, tol, simplify) : b;
-            uint flags = (a == p0 ? FF_SEG_ROOT : 0u) | (b == p1 ? FF_SEG_TIP : 0u);
-            draw[range.x + n] = GpuDrawSegment(uvec4(a, strand | flags, (b - a) | ((a - prev) << 8) | ((next - b) << 16),
-                                                     floatBitsToUint(scale)));
-            prev = a;
-            a = b;
+        uint n = 0u;
+        uint kept = p0;                     // last kept point
+        vec2 pk = view_project(points[p0].xyz).xy;
+        vec2 pi = view_project(points[p0 + 1u].xyz).xy;
+        bool pending = false;               // a segment (sp -> sa -> sb) waiting for its next point
+        uint sp = p0, sa = p0, sb = p0;
+        for (uint i = p0 + 1u; i <= p1; ++i) {
+            bool keep = i == p1 || !simplify || i - kept >= 8u;
+            vec2 pn = pi;
+            if (!keep) {
+                pn = view_project(points[i + 1u].xyz).xy;
+                keep = segment_distance(pi, pk, pn) > tol;
+            }
+            if (keep) {
+                if (pending) {
+                    uint flags = (sa == p0 ? FF_SEG_ROOT : 0u);
+                    draw[range.x + n] = GpuDrawSegment(uvec4(sa, strand | flags, (sb - sa) | ((sa - sp) << 8) | ((i - sb) << 16),
+                                                             floatBitsToUint(scale)));
+                    n++;
+                    sp = sa;
+                }
+                sa = kept;
+                sb = i;
+                pending = true;
+                kept = i;
+                pk = pi;
+            }
+            if (i < p1) pi = keep ? view_project(points[i + 1u].xyz).xy : pn;
+        }
+        if (pending) {
+            uint flags = (sa == p0 ? FF_SEG_ROOT : 0u) | FF_SEG_TIP;
+            draw[range.x + n] = GpuDrawSegment(uvec4(sa, strand | flags, (sb - sa) | ((sa - sp) << 8), floatBitsToUint(scale)));
             n++;
         }
         for (uint i = n; i < range.y; ++i) draw[range.x + i] = GpuDrawSegment(uvec4(0u));

@@ -200,28 +200,44 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     };
     ctx_->run([&](VkCommandBuffer cmd) {
         timer_.begin_frame(cmd);
+        // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on
+        // the first frame and kept (a Renderer's scene and settings do not change; the viewer makes
+        // a new one when they do). The light views' level of detail is made with them.
         if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, *gpu_);
-        std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
-        if (lod_ && settings_.hair) {
-            timer_.begin(cmd, "lod");
-            const bool thin_lights = settings_.hair_shadow_mode == HairShadowMode::dom;
-            for (uint32_t v = 0; v <= scene_.lights.size(); ++v) lod_->record(cmd, frame_, *gpu_, v, settings_.lod_px, v == 0 || thin_lights);
-            for (uint32_t i = 0; i < scene_.lights.size(); ++i) light_lists[i] = &lod_->list(1 + i);
-            timer_.end(cmd);
+        const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
+        if (!hair_shadows_valid_) {
+            std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
+            // Light views get their own level of detail with deep opacity maps, where coverage is
+            // what counts; the binary buffer marks a whole texel for any strand, so thinning or
+            // simplifying would change it: it draws every segment.
+            if (lod_ && settings_.hair && dom && settings_.hair_shadows) {
+                timer_.begin(cmd, "lod.lights");
+                for (uint32_t i = 0; i < scene_.lights.size(); ++i) {
+                    lod_->record(cmd, frame_, *gpu_, 1 + i, settings_.lod_px, true);
+                    light_lists[i] = &lod_->list(1 + i);
+                }
+                timer_.end(cmd);
+            }
+            shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
+                                !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
+                                : dom                                      ? FF_HAIR_SHADOWS_DOM
+                                                                           : FF_HAIR_SHADOWS_BINARY);
         }
-        shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
-                            !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
-                            : settings_.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
-                                                                               : FF_HAIR_SHADOWS_BINARY);
         surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
         if (settings_.hair) {
+            if (lod_) {
+                timer_.begin(cmd, "lod");
+                lod_->record(cmd, frame_, *gpu_, 0, settings_.lod_px, true);
+                timer_.end(cmd);
+            }
             timer_.begin(cmd, "strands.shade");
-            strands_.record_shading(cmd, frame_, *gpu_, shadow_);
+            strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_);
             timer_.end(cmd);
         }
         record_bands(cmd, bands_);
     });
     mesh_shadows_valid_ = true;
+    hair_shadows_valid_ = true;
     collect();
 
     // Did a band overflow the node pool? Then split the frame finer and build the lists again
@@ -273,7 +289,8 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
             stats->lod_thinned = c.thinned;
             stats->lod_segments = c.segments;
             stats->lod_simplified = c.simplified;
-            for (uint32_t v = 1; v <= scene_.lights.size(); ++v) {
+            const bool light_lod = settings_.hair_shadow_mode == HairShadowMode::dom && settings_.hair_shadows;
+            for (uint32_t v = 1; v <= scene_.lights.size() && light_lod; ++v) {
                 LodCounts l = lod_->counts(v);
                 stats->shadow_lod_strands += l.strands;
                 stats->shadow_lod_culled += l.culled;

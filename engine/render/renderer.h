@@ -60,6 +60,7 @@ private:
     vk::Timer timer_;
     vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
     bool mesh_shadows_valid_ = false;
+    bool hair_shadows_valid_ = false;  // shadow buffers are camera-independent: made once, on the first frame
     uint32_t bands_ = 1;  // kept between frames: the next frame starts with what the last one needed
 };
 

@@ -47,10 +47,10 @@ Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points) {
 }
 
 void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
-                                const ShadowPass& shadow) {
+                                const DrawList& list, const ShadowPass& shadow) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
-    shade_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&scene.segments}, {&scene.strand_material},
+    shade_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list.segments}, {&scene.strand_material},
                       {&scene.hair_materials}, {&shadow.composite}, {&shadow.hair_depth}, {&shadow.opacity},
                       {&intensity}});
     shade_.push(cmd, scene.segment_count);

@@ -24,8 +24,9 @@ public:
 
     // Makes room for the per-point intensities of a scene with this many points.
     Result<void> reserve_points(vk::Context& ctx, uint32_t points);
-    // Shades every strand point once (hair_shade.comp); before the bands.
-    void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const ShadowPass& shadow);
+    // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
+    void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
+                        const ShadowPass& shadow);
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)
