@@ -1,0 +1,648 @@
+#!/usr/bin/env python3
+"""Speed against accuracy: every hair method against a ray-traced reference, on generated scenes.
+
+    /usr/bin/python3 tools/bench_methods.py --out bench_out/ [--scale 0.5 | --quick] [--sweeps] [--flicker]
+    /usr/bin/python3 tools/bench_methods.py --smoke --build build --out build/bench_smoke
+
+Needs numpy and matplotlib (Debian: python3-numpy, python3-matplotlib; `python3` from pyenv may lack them).
+
+Main bench (always): for each scene (sparse long wisps, a dense head, grass under a low sun, fur on the
+glTF fox) and each method x setting (blend with K = 32/16/8/4, unsorted, zbuffer, wboit, raytrace at
+1/4/16/64 spp, and the blend method's shadow variants: no hair shadows, PCF 1/5/7, shadow buffers 512 to
+4096), `filiform-render --frames N --stats` gives the GPU milliseconds (per-pass medians of frames
+2..N), the wall time and the image (linear EXR); /usr/bin/time -v gives the peak resident memory of the
+process (lavapipe's device memory is host memory). Errors are against the scene's reference
+(raytrace at --ref-spp samples per pixel, rendered once and cached under OUT/ref/):
+  rmse, psnr   on linear RGB composited over the background colour (peak 1 for PSNR)
+  alpha_rmse   on alpha (scenes are rendered over a transparent background)
+  flip         mean LDR-FLIP of the sRGB-encoded composites (tools/flip.py; the flip_evaluator package
+               when importable, e.g. from build/venv made by tools/setup_bench.sh)
+Writes OUT/results.csv and OUT/chart.png (FLIP against GPU time, log-log, Pareto front, a panel per scene).
+
+--sweeps  error against projected thickness (0.02..8 px), strand density, light elevation (grazing)
+          and shadow-buffer resolution, for every method: OUT/sweep_*.png and OUT/sweeps.csv.
+--flicker an 8-frame sequence with sub-pixel camera motion; flicker = mean |frame-to-frame change| of
+          a method minus that of the reference sequence: OUT/flicker.png and OUT/flicker.csv.
+--smoke   one tiny scene (64x48), a few methods, reference at 16 spp; checks the CSV's columns and that
+          the reference converges (RMSE against 64 spp falls from 1 to 4 to 16 spp); exit 1 otherwise.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import flip  # noqa: E402  (tools/flip.py)
+
+COLUMNS = ["scene", "method", "setting", "gpu_ms", "wall_ms", "peak_mem_MiB", "rmse", "psnr", "alpha_rmse", "flip",
+           "width", "height", "fragments", "pixel_overflow", "pool_overflow", "pool_MiB", "bands", "passes", "note"]
+
+FULL_W, FULL_H = 1280, 720
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Reading the renderer's EXR output (scanline, NONE / ZIPS / ZIP compression, FLOAT or HALF channels).
+
+def read_exr(path):
+    """Returns a dict channel name -> H x W float32 array for the scanline EXRs filiform writes."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if struct.unpack_from("<I", data, 0)[0] != 20000630:
+        raise ValueError(f"{path}: not an OpenEXR file")
+    pos, header = 8, {}
+    while data[pos] != 0:
+        end = data.index(b"\0", pos)
+        name = data[pos:end].decode()
+        tend = data.index(b"\0", end + 1)
+        size = struct.unpack_from("<i", data, tend + 1)[0]
+        header[name] = data[tend + 5:tend + 5 + size]
+        pos = tend + 5 + size
+    pos += 1
+    channels, cpos, raw = [], 0, header["channels"]
+    while raw[cpos] != 0:
+        end = raw.index(b"\0", cpos)
+        ptype = struct.unpack_from("<i", raw, end + 1)[0]
+        channels.append((raw[cpos:end].decode(), ptype))
+        cpos = end + 17
+    xmin, ymin, xmax, ymax = struct.unpack("<4i", header["dataWindow"])
+    width, height = xmax - xmin + 1, ymax - ymin + 1
+    compression = header["compression"][0]
+    lines_per_block = {0: 1, 2: 1, 3: 16}.get(compression)
+    if lines_per_block is None:
+        raise ValueError(f"{path}: EXR compression {compression} not supported (NONE, ZIPS, ZIP are)")
+    dtypes = {1: np.float16, 2: np.float32}
+    nblocks = (height + lines_per_block - 1) // lines_per_block
+    offsets = struct.unpack_from(f"<{nblocks}Q", data, pos)
+    out = {name: np.zeros((height, width), np.float32) for name, _ in channels}
+    for off in offsets:
+        y0, size = struct.unpack_from("<ii", data, off)
+        block = data[off + 8:off + 8 + size]
+        lines = min(lines_per_block, ymax + 1 - y0)
+        expected = lines * width * sum(np.dtype(dtypes[t]).itemsize for _, t in channels)
+        if compression != 0 and size < expected:
+            block = _unzip_exr(block)
+        cursor = 0
+        for line in range(lines):
+            for name, ptype in channels:
+                n = width * np.dtype(dtypes[ptype]).itemsize
+                out[name][y0 - ymin + line] = np.frombuffer(block[cursor:cursor + n], dtypes[ptype])
+                cursor += n
+    return out
+
+
+def _unzip_exr(block):
+    """EXR's ZIP: zlib, then undo the byte predictor and the two-halves interleave."""
+    t = np.frombuffer(zlib.decompress(block), np.uint8).astype(np.int64)
+    t[1:] -= 128
+    t = (np.cumsum(t) & 0xFF).astype(np.uint8)
+    half = (len(t) + 1) // 2
+    out = np.empty_like(t)
+    out[0::2] = t[:half]
+    out[1::2] = t[half:]
+    return out.tobytes()
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Scenes. Every scene is rendered over a transparent background (alpha is measured); the colour metrics
+# composite the premultiplied result over BACKGROUND.
+
+BACKGROUND = [0.55, 0.62, 0.7]
+
+
+def _camera(eye, target, fov, scale):
+    return {"eye": eye, "target": target, "fov_y": fov, "width": round(FULL_W * scale), "height": round(FULL_H * scale)}
+
+
+def wisps_scene(scale, count=300):
+    """Sparse long wisps: a few hundred long, curly strands on a small hidden sphere, no ground."""
+    return {
+        "camera": _camera([0, 1.2, 2.2], [0, 1.05, 0], 35, scale),
+        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
+        "lights": [
+            {"type": "spot", "position": [1.4, 2.8, 1.8], "direction": [-1.4, -1.7, -1.8], "cone_deg": 30,
+             "color": [1, 0.97, 0.92], "intensity": 1.8},
+            {"type": "directional", "direction": [0.6, -0.3, -0.7], "color": [0.85, 0.9, 1], "intensity": 0.4}],
+        "meshes": [{"shape": "sphere", "radius": 0.12, "translate": [0, 1.45, 0], "color": [0.3, 0.3, 0.32]}],
+        "hair": [{"generator": "scalp", "seed": 3, "count": count, "segments": 64, "length": 0.9, "curl": 0.03,
+                  "curl_period": 0.2, "wave": 0.01, "fall": 0.8, "sphere": {"center": [0, 1.45, 0], "radius": 0.12},
+                  "coverage_deg": 120, "thickness": 0.0012, "diffuse": [0.45, 0.3, 0.12],
+                  "specular": [0.3, 0.27, 0.22], "shininess": 60, "shift_deg": 4}],
+    }
+
+
+def head_scene(scale, count=50000, segments=32):
+    """The dense head of tools/bench.py: 50K strands x 32 segments, spot + directional light."""
+    return {
+        "camera": _camera([0, 1.75, 2.9], [0, 1.2, 0], 35, scale),
+        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
+        "lights": [
+            {"type": "spot", "position": [1.2, 3.0, 1.6], "direction": [-1.2, -1.6, -1.6], "cone_deg": 25,
+             "color": [1, 0.97, 0.92], "intensity": 1.8},
+            {"type": "directional", "direction": [-0.6, -0.4, -0.7], "color": [0.85, 0.9, 1], "intensity": 0.35}],
+        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.5, 0.48, 0.45]},
+                   {"shape": "sphere", "radius": 0.3, "translate": [0, 1.4, 0], "color": [0.75, 0.55, 0.45]}],
+        "hair": [{"generator": "scalp", "seed": 1, "count": count, "segments": segments, "length": 0.55,
+                  "wave": 0.004, "curl_period": 0.25, "fall": 0.95, "sphere": {"center": [0, 1.4, 0], "radius": 0.3},
+                  "coverage_deg": 100, "thickness": 0.0008, "diffuse": [0.16, 0.09, 0.045],
+                  "specular": [0.22, 0.19, 0.16], "shininess": 60, "shift_deg": 4}],
+    }
+
+
+def sun(elevation_deg, azimuth_deg=35.0):
+    """Direction a directional light travels for a sun at the given elevation above the horizon."""
+    e, a = math.radians(elevation_deg), math.radians(azimuth_deg)
+    return [-math.cos(e) * math.sin(a), -math.sin(e), -math.cos(e) * math.cos(a)]
+
+
+def grass_scene(scale, elevation_deg=10.0):
+    """Grass under a low sun: 40K blades on a 4 x 4 patch, a directional light ~10 degrees up."""
+    return {
+        "camera": _camera([0, 0.55, 2.6], [0, 0.1, 0], 40, scale),
+        "background": BACKGROUND + [0], "ambient": [0.1, 0.1, 0.1],
+        "lights": [{"type": "directional", "direction": sun(elevation_deg), "color": [1, 0.9, 0.75], "intensity": 1.6},
+                   {"type": "directional", "direction": [0.3, -1, 0.2], "color": [0.6, 0.7, 0.9], "intensity": 0.25}],
+        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.35, 0.3, 0.22]}],
+        "hair": [{"generator": "grass", "seed": 5, "count": 40000, "segments": 6, "size": [4, 4], "center": [0, 0, 0],
+                  "height": 0.25, "height_jitter": 0.4, "bend": 0.4, "thickness": 0.004, "diffuse": [0.18, 0.35, 0.08],
+                  "specular": [0.12, 0.14, 0.08], "shininess": 25, "shift_deg": 2}],
+    }
+
+
+def fox_scene(scale, data_dir):
+    """Fur on the glTF fox (Fox.glb from the shared data folder), as in scenes/fox_fur.json."""
+    return {
+        "camera": _camera([140, 90, 160], [0, 35, 0], 35, scale),
+        "background": BACKGROUND + [0], "ambient": [0.1, 0.1, 0.1],
+        "lights": [
+            {"type": "spot", "position": [120, 220, 120], "direction": [-120, -190, -120], "cone_deg": 28,
+             "color": [1, 0.96, 0.9], "intensity": 1.6},
+            {"type": "directional", "direction": [0.5, -0.6, -0.6], "color": [0.8, 0.85, 1], "intensity": 0.35}],
+        "meshes": [{"file": os.path.join(data_dir, "Fox.glb"), "color": [0.75, 0.42, 0.2]},
+                   {"shape": "plane", "size": [1200, 1200], "color": [0.45, 0.5, 0.4]}],
+        "hair": [{"generator": "fur", "mesh": 0, "seed": 7, "count": 60000, "segments": 4, "length": 4.0, "bend": 0.35,
+                  "thickness": 0.12, "diffuse": [0.5, 0.26, 0.1], "specular": [0.15, 0.12, 0.1], "shininess": 30,
+                  "shift_deg": 3}],
+    }
+
+
+def smoke_scene():
+    """A tiny head (64 x 48, 600 strands x 8 segments) for the test suite."""
+    s = head_scene(1.0, count=600, segments=8)
+    s["camera"].update(width=64, height=48)
+    s["hair"][0]["thickness"] = 0.004
+    return s
+
+
+def data_dir_default():
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return os.environ.get("FF_DATA_DIR", os.path.join(here, "..", "shared", "data"))
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Methods and settings: (method label, setting label, CLI arguments).
+
+def main_configs(rt_spps=(1, 4, 16, 64)):
+    c = [("blend", "K=32 (default)", [])]
+    c += [("k-buffer", f"K={k}", ["--max-per-pixel", str(k)]) for k in (16, 8, 4)]
+    c += [("unsorted", "", ["--method", "unsorted"]), ("zbuffer", "", ["--method", "zbuffer"]),
+          ("wboit", "", ["--method", "wboit"])]
+    c += [("raytrace", f"spp={n}", ["--method", "raytrace", "--spp", str(n)]) for n in rt_spps]
+    c += [("blend-shadows", "hair shadows off", ["--hair-shadows", "off"])]
+    c += [("blend-shadows", f"pcf={k}", ["--pcf", str(k)]) for k in (1, 5, 7)]
+    c += [("blend-shadows", f"res={r}", ["--shadow-res", str(r)]) for r in (512, 1024, 4096)]
+    return c
+
+
+def sweep_configs():
+    """The methods the sweeps compare (each at its default setting)."""
+    return [("blend", ["--method", "blend"]), ("k-buffer K=4", ["--max-per-pixel", "4"]),
+            ("unsorted", ["--method", "unsorted"]), ("zbuffer", ["--method", "zbuffer"]),
+            ("wboit", ["--method", "wboit"]), ("raytrace 4spp", ["--method", "raytrace", "--spp", "4"])]
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Running the renderer.
+
+class Renderer:
+    """Runs filiform-render on scene dicts in a work folder and reads back stats and images."""
+
+    def __init__(self, build, work, frames, validation=False, snapshot=None):
+        """snapshot: a folder to copy the renderer and its SPIR-V into first, so that a rebuild of
+        `build` during a long bench cannot mix two versions (the copy runs with FF_SHADER_DIR set)."""
+        self.binary = os.path.join(build, "apps", "filiform-render")
+        if not os.access(self.binary, os.X_OK):
+            raise SystemExit(f"bench_methods: no renderer at {self.binary} (build it, or pass --build)")
+        self.env = dict(os.environ)
+        self.version = "build"
+        if snapshot:
+            self.binary, shader_dir, self.version = _snapshot(build, snapshot)
+            self.env["FF_SHADER_DIR"] = shader_dir
+        self.work, self.frames, self.validation = work, frames, validation
+        os.makedirs(work, exist_ok=True)
+        self.has_time = os.access("/usr/bin/time", os.X_OK)
+
+    def render(self, scene, args, name, frames=None, out=None, _retried=False):
+        """Renders; returns (stats dict with peak_mem_MiB added, image dict from the EXR)."""
+        path = os.path.join(self.work, name + ".json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        stats_path = os.path.join(self.work, name + ".stats.json")
+        out = out or os.path.join(self.work, name + ".exr")
+        cmd = [self.binary, path, "-o", out, "--frames", str(frames or self.frames), "--stats", stats_path, "-q"]
+        cmd += list(args)
+        if self.validation:
+            cmd.append("--validation")
+        timed = (["/usr/bin/time", "-v"] + cmd) if self.has_time else cmd
+        t0 = time.time()
+        p = subprocess.run(timed, capture_output=True, text=True, env=self.env)
+        if p.returncode != 0 and "terminated by signal" in p.stderr:
+            # An intermittent crash of the renderer (seen once in ~300 runs, not reproducible): retry once.
+            print(f"  {name}: renderer crashed ({p.stderr.strip().splitlines()[0]}); retrying", file=sys.stderr)
+            t0 = time.time()
+            p = subprocess.run(timed, capture_output=True, text=True, env=self.env)
+        if p.returncode != 0:
+            raise RuntimeError(f"{name}: filiform-render exited {p.returncode}: {p.stderr.strip()[-2000:]}")
+        with open(stats_path) as f:
+            stats = json.load(f)
+        if _lost_fragments(stats, args) and not _retried:
+            # An intermittent renderer fault: the strand pass stores no fragment at all (max_list reads
+            # 2^23) and the hair vanishes from the image. Render again once; the stats keep a note.
+            print(f"  {name}: renderer stored no hair fragments (max_list {stats.get('max_list')}); retrying",
+                  file=sys.stderr, flush=True)
+            stats, img = self.render(scene, args, name, frames, out, _retried=True)
+            stats["note"] = "retried: first run lost all fragments"
+            return stats, img
+        if _lost_fragments(stats, args):
+            stats["note"] = "renderer lost all hair fragments (twice)"
+        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
+        stats["peak_mem_MiB"] = round(int(m.group(1)) / 1024.0, 1) if m else float("nan")
+        stats["process_s"] = time.time() - t0
+        return stats, read_exr(out)
+
+
+def _snapshot(build, folder):
+    """Copies apps/filiform-render and shaders/*.spv from build into folder; returns (binary, shader
+    folder, a short content hash naming this version of the renderer)."""
+    import hashlib
+    import shutil
+    shaders = os.path.join(folder, "shaders")
+    os.makedirs(shaders, exist_ok=True)
+    os.makedirs(os.path.join(folder, "apps"), exist_ok=True)
+    h = hashlib.sha256()
+    binary = os.path.join(folder, "apps", "filiform-render")
+    shutil.copy2(os.path.join(build, "apps", "filiform-render"), binary + ".tmp")
+    os.replace(binary + ".tmp", binary)
+    with open(binary, "rb") as f:
+        h.update(f.read())
+    src = os.path.join(build, "shaders")
+    for name in sorted(os.listdir(src)):
+        if name.endswith(".spv"):
+            shutil.copy2(os.path.join(src, name), os.path.join(shaders, name))
+            with open(os.path.join(shaders, name), "rb") as f:
+                h.update(name.encode() + f.read())
+    return binary, shaders, h.hexdigest()[:10]
+
+
+def _lost_fragments(stats, args):
+    """True when a rasterising hair method produced no fragment although the scene has strands."""
+    if "raytrace" in args or "--no-hair" in args or not stats.get("strands"):
+        return False
+    return stats.get("fragments", 0) == 0 or stats.get("max_list", 0) >= 1 << 23
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Errors.
+
+class FlipMetric:
+    """Mean LDR-FLIP: the flip_evaluator package when importable, else tools/flip.py."""
+
+    def __init__(self, prefer_package=True):
+        self.package = None
+        if prefer_package:
+            try:
+                import flip_evaluator
+                self.package = flip_evaluator
+            except ImportError:
+                pass
+        self.name = "flip_evaluator" if self.package else "tools/flip.py"
+
+    def __call__(self, ref_srgb, test_srgb):
+        if self.package:
+            _, mean, _ = self.package.evaluate(ref_srgb.astype(np.float32), test_srgb.astype(np.float32), "LDR",
+                                               inputsRGB=True, applyMagma=False)
+            return float(mean)
+        return flip.flip_mean(ref_srgb, test_srgb)
+
+
+def composite(img):
+    """Linear RGB of a premultiplied image over BACKGROUND (H x W x 3, float64) and its alpha."""
+    a = img["A"].astype(np.float64)
+    rgb = np.stack([img[c] for c in "RGB"], -1).astype(np.float64)
+    return rgb + (1.0 - a)[..., None] * np.asarray(BACKGROUND), a
+
+
+def errors(ref, test, flip_metric):
+    """rmse, psnr, alpha_rmse, flip of a test image against the reference (EXR channel dicts)."""
+    rc, ra = composite(ref)
+    tc, ta = composite(test)
+    mse = float(np.mean((rc - tc) ** 2))
+    rmse = math.sqrt(mse)
+    psnr = 10 * math.log10(1.0 / mse) if mse > 0 else float("inf")
+    alpha_rmse = math.sqrt(float(np.mean((ra - ta) ** 2)))
+    f = flip_metric(flip.linear_to_srgb(rc), flip.linear_to_srgb(tc)) if flip_metric else float("nan")
+    return {"rmse": rmse, "psnr": psnr, "alpha_rmse": alpha_rmse, "flip": f}
+
+
+def rmse_linear(a, b):
+    return math.sqrt(float(np.mean((composite(a)[0] - composite(b)[0]) ** 2)))
+
+
+# ----------------------------------------------------------------------------------------------------------
+# The bench.
+
+def reference(renderer, scene, name, spp, cache_dir):
+    """The scene's reference image (raytrace at spp), cached by scene content and spp."""
+    os.makedirs(cache_dir, exist_ok=True)
+    key = zlib.crc32((json.dumps(scene, sort_keys=True) + renderer.version).encode()) & 0xFFFFFFFF
+    path = os.path.join(cache_dir, f"{name}_spp{spp}_{key:08x}.exr")
+    meta = path + ".json"
+    if os.path.exists(path) and os.path.exists(meta):
+        with open(meta) as f:
+            return read_exr(path), json.load(f)
+    print(f"  reference {name}: raytrace {spp} spp ...", file=sys.stderr, flush=True)
+    stats, img = renderer.render(scene, ["--method", "raytrace", "--spp", str(spp)], f"ref_{name}", frames=1,
+                                 out=path + ".tmp.exr")
+    os.replace(path + ".tmp.exr", path)
+    with open(meta, "w") as f:
+        json.dump(stats, f)
+    print(f"    {stats['gpu_ms'] / 1000:.1f} s", file=sys.stderr, flush=True)
+    return img, stats
+
+
+def row_for(scene_name, method, setting, stats, err):
+    passes = ";".join(f"{k}={v:.1f}" for k, v in stats.get("passes_ms", {}).items())
+    r = {"scene": scene_name, "method": method, "setting": setting, "gpu_ms": round(stats["gpu_ms"], 2),
+         "wall_ms": round(stats["wall_ms"], 2), "peak_mem_MiB": stats["peak_mem_MiB"],
+         "width": stats["width"], "height": stats["height"], "fragments": stats.get("fragments", 0),
+         "pixel_overflow": stats.get("pixel_overflow", 0), "pool_overflow": stats.get("pool_overflow", 0),
+         "pool_MiB": round(stats.get("pool_bytes", 0) / 2 ** 20, 1), "bands": stats.get("bands", 1),
+         "passes": passes, "note": stats.get("note", "")}
+    r.update({k: (round(v, 6) if math.isfinite(v) else v) for k, v in err.items()})
+    return r
+
+
+def frames_for(args, default):
+    """Frames per timed run. Frame 1 includes lavapipe's shader compilation, so at least 2; the
+    expensive ray-traced runs are timed on frame 2 alone."""
+    if "raytrace" in args:
+        spp = int(args[args.index("--spp") + 1]) if "--spp" in args else 16
+        return max(2, default) if spp <= 4 else 2
+    return default
+
+
+def write_csv(path, rows, columns):
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, path)
+
+
+def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric):
+    rows = []
+    for scene_name, scene in scenes:
+        t0 = time.time()
+        ref, ref_stats = reference(renderer, scene, scene_name, ref_spp, os.path.join(out, "ref"))
+        rows.append(row_for(scene_name, "reference", f"spp={ref_spp}", ref_stats,
+                            {"rmse": 0.0, "psnr": float("inf"), "alpha_rmse": 0.0, "flip": 0.0}))
+        for method, setting, args in configs:
+            name = f"{scene_name}_{method}_{setting}".replace(" ", "_").replace("=", "").replace("(", "").replace(")", "")
+            try:
+                stats, img = renderer.render(scene, args, name, frames=frames_for(args, renderer.frames))
+            except RuntimeError as e:
+                print(f"  {e}", file=sys.stderr)
+                continue
+            r = row_for(scene_name, method, setting, stats, errors(ref, img, flip_metric))
+            rows.append(r)
+            print(f"  {scene_name:6s} {method:13s} {setting:16s} gpu {r['gpu_ms']:9.1f} ms  flip {r['flip']:.4f}  "
+                  f"rmse {r['rmse']:.4f}  mem {r['peak_mem_MiB']} MiB", file=sys.stderr, flush=True)
+        print(f"  {scene_name}: {time.time() - t0:.0f} s", file=sys.stderr, flush=True)
+        write_csv(os.path.join(out, "results.csv"), rows, COLUMNS)
+    return rows
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Sweeps and flicker.
+
+def projected_px(thickness, distance, fov_deg, height):
+    """Projected width in pixels of a strand of the given diameter at a distance, for a camera."""
+    return thickness / (2 * distance * math.tan(math.radians(fov_deg) / 2)) * height
+
+
+def sweep_scene(scale, thickness=0.0008, count=6000, elevation=None, segments=24):
+    """The sweeps' simple scene: a head of `count` strands, fixed camera; optionally a sun at `elevation`."""
+    s = head_scene(scale, count=count, segments=segments)
+    s["hair"][0]["thickness"] = thickness
+    if elevation is not None:
+        s["lights"] = [{"type": "directional", "direction": sun(elevation, 20.0), "color": [1, 0.95, 0.85],
+                        "intensity": 1.6}]
+    return s
+
+
+def run_sweeps(renderer, scale, ref_spp, out, flip_metric):
+    """Error against thickness, density, light elevation and shadow resolution, for every method."""
+    rows = []
+    base = sweep_scene(scale)
+    cam = base["camera"]
+    distance = math.dist(cam["eye"], [0, 1.4, 0])  # camera to the head's centre
+    target_px = [0.02, 0.05, 0.1, 0.25, 0.5, 1, 2, 4, 8]
+    sweeps = {
+        "thickness": [(px, sweep_scene(scale, thickness=px * 2 * distance * math.tan(math.radians(cam["fov_y"]) / 2)
+                                       / cam["height"])) for px in target_px],
+        "density": [(n, sweep_scene(scale, count=n)) for n in (500, 2000, 8000, 32000)],
+        "light_elevation": [(e, sweep_scene(scale, elevation=e)) for e in (2, 5, 10, 30, 60)],
+    }
+    methods = sweep_configs()
+    for sweep, points in sweeps.items():
+        for value, scene in points:
+            tag = f"{sweep}_{value}"
+            ref, _ = reference(renderer, scene, f"sweep_{tag}", ref_spp, os.path.join(out, "ref"))
+            for method, args in methods:
+                try:
+                    stats, img = renderer.render(scene, args, f"sw_{tag}_{method}".replace(" ", "_"), frames=1)
+                except RuntimeError as e:
+                    print(f"  {e}", file=sys.stderr)
+                    continue
+                e = errors(ref, img, flip_metric)
+                rows.append({"sweep": sweep, "value": value, "method": method, **e,
+                             "pixel_overflow": stats.get("pixel_overflow", 0)})
+                print(f"  sweep {sweep}={value} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
+    # Shadow-buffer resolution: the shadow-buffer methods only (the reference has exact shadows).
+    ref, _ = reference(renderer, base, "sweep_base", ref_spp, os.path.join(out, "ref"))
+    for res in (256, 512, 1024, 2048, 4096):
+        for method, args in methods:
+            if "raytrace" in method:
+                continue
+            stats, img = renderer.render(base, args + ["--shadow-res", str(res)], f"sw_res{res}_{method}".replace(" ", "_"),
+                                         frames=1)
+            e = errors(ref, img, flip_metric)
+            rows.append({"sweep": "shadow_res", "value": res, "method": method, **e,
+                         "pixel_overflow": stats.get("pixel_overflow", 0)})
+            print(f"  sweep shadow_res={res} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
+    write_csv(os.path.join(out, "sweeps.csv"), rows,
+              ["sweep", "value", "method", "rmse", "psnr", "alpha_rmse", "flip", "pixel_overflow"])
+    return rows, distance
+
+
+def run_flicker(renderer, scale, ref_spp, out, frames=8, step_px=0.3):
+    """Flicker of each method over a sequence of sub-pixel camera moves, minus the reference's."""
+    base = sweep_scene(scale, thickness=0.0006, count=12000)
+    cam = base["camera"]
+    eye, target = np.array(cam["eye"], float), np.array(cam["target"], float)
+    # One pixel at the target distance, in world units; move eye and target together sideways (x).
+    px_world = 2 * np.linalg.norm(target - eye) * math.tan(math.radians(cam["fov_y"]) / 2) / cam["height"]
+    seqs = {}
+    methods = [("reference", None)] + sweep_configs()
+    for i in range(frames):
+        scene = json.loads(json.dumps(base))
+        shift = np.array([i * step_px * px_world, 0, 0])
+        scene["camera"]["eye"] = list(eye + shift)
+        scene["camera"]["target"] = list(target + shift)
+        for method, args in methods:
+            if args is None:
+                img, _ = reference(renderer, scene, f"flicker_{i}", ref_spp, os.path.join(out, "ref"))
+            else:
+                _, img = renderer.render(scene, args, f"fl_{i}_{method}".replace(" ", "_"), frames=1)
+            seqs.setdefault(method, []).append(composite(img)[0])
+    rows = []
+    change = {m: float(np.mean([np.abs(b - a).mean() for a, b in zip(s, s[1:])])) for m, s in seqs.items()}
+    for method in seqs:
+        rows.append({"method": method, "frame_change": change[method], "flicker": change[method] - change["reference"]})
+        print(f"  flicker {method}: change {change[method]:.5f}  flicker {rows[-1]['flicker']:+.5f}",
+              file=sys.stderr, flush=True)
+    write_csv(os.path.join(out, "flicker.csv"), rows, ["method", "frame_change", "flicker"])
+    return rows, step_px
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Smoke test.
+
+def run_smoke(renderer, out, flip_metric):
+    """Tiny bench plus the reference's convergence check; returns the exit status."""
+    scene = smoke_scene()
+    configs = [c for c in main_configs(rt_spps=(1, 4)) if c[0] in ("blend", "zbuffer", "wboit", "raytrace")]
+    rows = run_bench(renderer, [("smoke", scene)], configs, 16, out, flip_metric)
+    failures = []
+    with open(os.path.join(out, "results.csv")) as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
+        got = list(reader)
+    if missing:
+        failures.append(f"results.csv lacks columns {missing}")
+    if len(got) != len(configs) + 1:
+        failures.append(f"results.csv has {len(got)} rows, expected {len(configs) + 1}")
+    for r in got:
+        for c in ("gpu_ms", "rmse", "psnr", "alpha_rmse", "flip"):
+            if r.get(c) in (None, ""):
+                failures.append(f"{r['method']} {r['setting']}: empty {c}")
+    # Convergence: RMSE of 1, 4, 16 spp against 64 spp must fall.
+    _, hi = renderer.render(scene, ["--method", "raytrace", "--spp", "64"], "conv_64", frames=1)
+    errs = []
+    for n in (1, 4, 16):
+        _, img = renderer.render(scene, ["--method", "raytrace", "--spp", str(n)], f"conv_{n}", frames=1)
+        errs.append(rmse_linear(hi, img))
+    print(f"  reference convergence, RMSE vs 64 spp: " + ", ".join(f"{n} spp {e:.5f}" for n, e in zip((1, 4, 16), errs)),
+          file=sys.stderr)
+    if not (errs[0] > errs[1] > errs[2]):
+        failures.append(f"reference does not converge: RMSE vs 64 spp at 1/4/16 spp = {errs}")
+    if not any(math.isfinite(float(r["flip"])) and float(r["flip"]) > 0 for r in got if r["method"] != "reference"):
+        failures.append("no finite, positive FLIP error")
+    for msg in failures:
+        print("BenchSmoke FAILED: " + msg, file=sys.stderr)
+    print(f"BenchSmoke: {len(rows)} rows, FLIP by {flip_metric.name}, "
+          f"{'ok' if not failures else 'FAILED'}", file=sys.stderr)
+    return 1 if failures else 0
+
+
+# ----------------------------------------------------------------------------------------------------------
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default="build", help="CMake build folder holding apps/filiform-render")
+    ap.add_argument("--out", default="bench_out", help="output folder (CSV, charts, cached references)")
+    ap.add_argument("--scale", type=float, default=1.0, help="image size relative to 1280x720 (default 1)")
+    ap.add_argument("--quick", action="store_true", help="320x180 (--scale 0.25) and a 64-spp reference")
+    ap.add_argument("--ref-spp", type=int, default=256, help="reference samples per pixel (default 256)")
+    ap.add_argument("--frames", type=int, default=3, help="frames per timed run (medians of frames 2..N)")
+    ap.add_argument("--scenes", default="wisps,head,grass,fox", help="comma-separated subset of scenes")
+    ap.add_argument("--sweeps", action="store_true", help="also run the stability sweeps")
+    ap.add_argument("--flicker", action="store_true", help="also run the temporal-stability sequence")
+    ap.add_argument("--sweep-scale", type=float, default=0.25, help="image size of sweeps and flicker (default 0.25)")
+    ap.add_argument("--sweep-ref-spp", type=int, default=64, help="reference spp of sweeps and flicker (default 64)")
+    ap.add_argument("--flicker-ref-spp", type=int, default=256,
+                    help="reference spp of the flicker sequence (default 256: its own noise counts as change)")
+    ap.add_argument("--no-bench", action="store_true", help="skip the main bench (sweeps / flicker only)")
+    ap.add_argument("--own-flip", action="store_true", help="use tools/flip.py even if flip_evaluator is importable")
+    ap.add_argument("--smoke", action="store_true", help="the test-suite configuration (seconds)")
+    a = ap.parse_args()
+    if a.quick:
+        a.scale, a.ref_spp = 0.25, min(a.ref_spp, 64)
+    os.makedirs(a.out, exist_ok=True)
+    validation = os.environ.get("FF_VALIDATION") == "1"
+    renderer = Renderer(a.build, os.path.join(a.out, "work"), a.frames, validation=validation,
+                        snapshot=None if a.smoke else os.path.join(a.out, "renderer"))
+    print(f"bench_methods: renderer {renderer.binary} (version {renderer.version})", file=sys.stderr)
+    flip_metric = FlipMetric(prefer_package=not a.own_flip)
+    print(f"bench_methods: FLIP by {flip_metric.name}", file=sys.stderr)
+    if a.smoke:
+        return run_smoke(renderer, a.out, flip_metric)
+
+    import plots  # tools/plots.py (matplotlib)
+    t_start = time.time()
+    if not a.no_bench:
+        wanted = a.scenes.split(",")
+        scenes = []
+        for name in wanted:
+            if name == "wisps":
+                scenes.append((name, wisps_scene(a.scale)))
+            elif name == "head":
+                scenes.append((name, head_scene(a.scale)))
+            elif name == "grass":
+                scenes.append((name, grass_scene(a.scale)))
+            elif name == "fox":
+                dd = data_dir_default()
+                if os.path.exists(os.path.join(dd, "Fox.glb")):
+                    scenes.append((name, fox_scene(a.scale, os.path.abspath(dd))))
+                else:
+                    print(f"bench_methods: skipping the fox scene: no Fox.glb in {dd}", file=sys.stderr)
+            else:
+                raise SystemExit(f"bench_methods: unknown scene {name!r}")
+        rows = run_bench(renderer, scenes, main_configs(), a.ref_spp, a.out, flip_metric)
+        plots.chart(rows, os.path.join(a.out, "chart.png"))
+        print(f"bench: {time.time() - t_start:.0f} s", file=sys.stderr)
+    if a.sweeps:
+        t0 = time.time()
+        rows, distance = run_sweeps(renderer, a.sweep_scale, a.sweep_ref_spp, a.out, flip_metric)
+        plots.sweeps(rows, a.out)
+        print(f"sweeps: {time.time() - t0:.0f} s", file=sys.stderr)
+    if a.flicker:
+        t0 = time.time()
+        rows, step = run_flicker(renderer, a.sweep_scale, a.flicker_ref_spp, a.out)
+        plots.flicker(rows, step, os.path.join(a.out, "flicker.png"))
+        print(f"flicker: {time.time() - t0:.0f} s", file=sys.stderr)
+    print(f"bench_methods: done in {time.time() - t_start:.0f} s; results in {a.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
