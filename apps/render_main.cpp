@@ -35,6 +35,8 @@ static const char* usage =
     "                           dom (deep opacity maps: fractional hair shadows) or none\n"
     "  --dom-layers N           deep opacity layers (default 4)\n"
     "  --dom-spacing S          deep opacity layer spacing, world units (default: hair bounds diagonal / 2N)\n"
+    "  --shadow-cache on|off    keep shadow buffers between frames (default on; off remakes them every\n"
+    "                           frame, as moving hair needs: what --frames timings then include)\n"
     "  --lod on|off             level of detail (default on): cull, thin and simplify strands per view\n"
     "  --lod-px E               level-of-detail error, pixels (default 0.5): strands thinner are thinned\n"
     "                           stochastically and widened; polylines simplified to within E / 2\n"
@@ -190,6 +192,11 @@ int main(int argc, char** argv) {
             float f = v ? std::strtof(v, &end) : 0.0f;
             if (!v || *end || !(f > 0.0f) || !std::isfinite(f)) return bad("--dom-spacing: expects a positive number (world units)");
             settings.dom_spacing = f;
+        } else if (a == "--shadow-cache") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m != "on" && m != "off") return bad("--shadow-cache: expects on or off, got '" + m + "'");
+            settings.cache_shadows = m == "on";
         } else if (a == "--lod") {
             const char* v = value();
             std::string m = v ? v : "";

@@ -259,6 +259,10 @@ class Renderer:
         out = out or os.path.join(self.work, name + ".exr")
         cmd = [self.binary, path, "-o", out, "--frames", str(frames or self.frames), "--stats", stats_path, "-q"]
         cmd += list(args)
+        if "raytrace" not in args and "--shadow-cache" not in args:
+            # Time whole frames: shadow buffers remade every frame, as for moving hair (the renderer
+            # keeps them between frames of a static scene by default).
+            cmd += ["--shadow-cache", "off"]
         if self.validation:
             cmd.append("--validation")
         timed = (["/usr/bin/time", "-v"] + cmd) if self.has_time else cmd

@@ -236,8 +236,8 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         }
         record_bands(cmd, bands_);
     });
-    mesh_shadows_valid_ = true;
-    hair_shadows_valid_ = true;
+    mesh_shadows_valid_ = settings_.cache_shadows;
+    hair_shadows_valid_ = settings_.cache_shadows;
     collect();
 
     // Did a band overflow the node pool? Then split the frame finer and build the lists again

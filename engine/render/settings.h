@@ -41,6 +41,9 @@ struct RenderSettings {
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
     float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
     bool hair = true;                // draw the strands at all
+    // Shadow buffers do not depend on the camera: by default they are made on a renderer's first frame
+    // and kept. Off: remade every frame, as moving hair or lights need (and as the bench times them).
+    bool cache_shadows = true;
     // Level of detail (README "Level of detail"): per view, strands outside it are culled, strands
     // projected thinner than lod_px are stochastically thinned and widened, and polylines are
     // simplified to within lod_px / 2. One setting, in pixels (texels for shadow buffers).
