@@ -7,7 +7,7 @@ Scenes (1280x720, 2048^2 shadow buffers):
   mesh100k   a ~100K-triangle sphere over a plane, directional + spot light, no hair,
              rendered with --surfaces bvh and --surfaces rayquery
   hair10k    10,000 strands x 32 segments on a head, spot + directional light
-  hair50k    50,000 strands x 32 segments (the "dense head")
+  hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail
 Each configuration runs `filiform-render --frames N --stats` (frame 1 is a warm-up: lavapipe compiles
 shaders on first use; the reported numbers are per-pass medians of frames 2..N). Timings on a
 shared CPU are noisy: compare configurations measured in one run, as ratios.
@@ -79,8 +79,12 @@ def main():
         configs.append(("hair1k", head_scene(1000, 8), ["--width", "160", "--height", "90", "--shadow-res", "256"]))
     else:
         m = mesh_scene()
-        configs += [("mesh100k_bvh", m, ["--surfaces", "bvh"]), ("mesh100k_rayquery", m, ["--surfaces", "rayquery"])]
-        configs += [("hair10k", head_scene(10000, 32), []), ("hair50k", head_scene(50000, 32), [])]
+        configs += [("mesh100k_bvh", m, ["--surfaces", "bvh", "--shadow-cache", "off"]),
+                    ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
+        # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
+        full = ["--shadow-cache", "off", "--lod", "off"]
+        configs += [("hair10k", head_scene(10000, 32), full), ("hair50k", head_scene(50000, 32), full),
+                    ("hair50k_lod", head_scene(50000, 32), ["--shadow-cache", "off"])]
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for name, scene, args in configs:
