@@ -40,7 +40,9 @@ def _short(row):
 
 
 def chart(rows, path):
-    """FLIP against GPU milliseconds, log-log, one panel per scene, Pareto front as a step line."""
+    """FLIP against frame time, log-log, one panel per scene, Pareto front as a step line. The time is
+    wall_ms (submit to readback of one frame): lavapipe's timestamps do not bracket all of a
+    submission's work, so the sum of per-pass GPU times undercounts it there."""
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     cols = min(2, len(scenes))
     nrows = math.ceil(len(scenes) / cols)
@@ -48,7 +50,7 @@ def chart(rows, path):
     for ax, scene in zip(axes.flat, scenes):
         pts = [r for r in rows if r["scene"] == scene and r["method"] != "reference"
                and float(r["flip"]) > 0 and math.isfinite(float(r["flip"]))]
-        xy = [(float(r["gpu_ms"]), float(r["flip"])) for r in pts]
+        xy = [(float(r["wall_ms"]), float(r["flip"])) for r in pts]
         seen = set()
         for r, (x, y) in zip(pts, xy):
             c, m = _style(r["method"])
@@ -66,8 +68,8 @@ def chart(rows, path):
         w, h = (pts[0]["width"], pts[0]["height"]) if pts else ("?", "?")
         title = f"{scene} ({w}x{h})"
         if ref:
-            title += f", reference {ref[0]['setting']} = {float(ref[0]['gpu_ms']) / 1000:.0f} s"
-        ax.set(xscale="log", yscale="log", xlabel="GPU time per frame, ms (lavapipe, 2 CPU cores)",
+            title += f", reference {ref[0]['setting']} = {float(ref[0]['wall_ms']) / 1000:.0f} s"
+        ax.set(xscale="log", yscale="log", xlabel="frame time, ms (submit to readback; lavapipe, 2 CPU cores)",
                ylabel="mean FLIP vs reference", title=title)
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7, loc="best")
