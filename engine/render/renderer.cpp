@@ -120,22 +120,6 @@ uint32_t Renderer::hair_method() const {
     }
 }
 
-void Renderer::record_bands(VkCommandBuffer cmd, uint32_t bands) {
-    const uint32_t h = scene_.camera.height;
-    for (uint32_t b = 0; b < bands; ++b) {
-        uint32_t y0 = uint32_t(uint64_t(b) * h / bands), y1 = uint32_t(uint64_t(b + 1) * h / bands);
-        if (y0 == y1) continue;
-        timer_.begin(cmd, "strands");
-        strands_.record_band(cmd, frame_, *gpu_, settings_.hair ? camera_list() : nullptr, surface_depth_, y0, y1, b,
-                             hair_method());
-        timer_.end(cmd);
-        timer_.begin(cmd, "resolve");
-        resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_, out_depth_, y0, y1, b,
-                             hair_method());
-        timer_.end(cmd);
-    }
-}
-
 Result<FrameImage> Renderer::render_reference(FrameStats* stats,
                                              const std::function<void(uint32_t, uint32_t)>& progress) {
     auto t0 = std::chrono::steady_clock::now();
@@ -190,55 +174,103 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
     std::memcpy(frame_.mapped, &f, sizeof(f));
 
+    // A frame is a list of steps. On a GPU they go into one submission, timed by timestamps. On a
+    // CPU device (lavapipe) timestamps do not bracket a pass's work (it may still run when the next
+    // timestamp is written), so each step is its own submission, timed on the host.
+    using Step = std::pair<const char*, std::function<void(VkCommandBuffer)>>;
+    const bool host_timed = ctx_->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     std::map<std::string, double> ms;
     std::vector<std::string> order;
-    auto collect = [&]() {
-        for (auto& [name, t] : timer_.results()) {
-            if (!ms.count(name)) order.push_back(name);
-            ms[name] += t;
+    auto add = [&](const std::string& name, double t) {
+        if (!ms.count(name)) order.push_back(name);
+        ms[name] += t;
+    };
+    auto run_steps = [&](const std::vector<Step>& steps) {
+        if (!host_timed) {
+            ctx_->run([&](VkCommandBuffer cmd) {
+                timer_.begin_frame(cmd);
+                for (auto& st : steps) st.second(cmd);
+            });
+            for (auto& [name, t] : timer_.results()) add(name, t);
+            return;
+        }
+        for (auto& st : steps) {
+            auto s0 = std::chrono::steady_clock::now();
+            ctx_->run([&](VkCommandBuffer cmd) {
+                timer_.begin_frame(cmd);
+                st.second(cmd);
+            });
+            add(st.first, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count());
         }
     };
-    ctx_->run([&](VkCommandBuffer cmd) {
-        timer_.begin_frame(cmd);
-        // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on
-        // the first frame and kept (a Renderer's scene and settings do not change; the viewer makes
-        // a new one when they do). The light views' level of detail is made with them.
-        if (!mesh_shadows_valid_) shadow_.record_mesh(cmd, timer_, frame_, *gpu_);
-        const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
-        if (!hair_shadows_valid_) {
-            std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
-            // Light views get their own level of detail with deep opacity maps, where coverage is
-            // what counts; the binary buffer marks a whole texel for any strand, so thinning or
-            // simplifying would change it: it draws every segment.
-            if (lod_ && settings_.hair && dom && settings_.hair_shadows) {
-                timer_.begin(cmd, "lod.lights");
-                for (uint32_t i = 0; i < scene_.lights.size(); ++i) {
-                    lod_->record(cmd, frame_, *gpu_, 1 + i, settings_.lod_px, true);
-                    light_lists[i] = &lod_->list(1 + i);
-                }
-                timer_.end(cmd);
-            }
-            shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
-                                !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
-                                : dom                                      ? FF_HAIR_SHADOWS_DOM
-                                                                           : FF_HAIR_SHADOWS_BINARY);
+    auto band_steps = [&](std::vector<Step>& steps) {
+        for (uint32_t b = 0; b < bands_; ++b) {
+            uint32_t y0 = uint32_t(uint64_t(b) * h / bands_), y1 = uint32_t(uint64_t(b + 1) * h / bands_);
+            if (y0 == y1) continue;
+            steps.push_back({"strands", [this, y0, y1, b](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "strands");
+                                 strands_.record_band(cmd, frame_, *gpu_, settings_.hair ? camera_list() : nullptr,
+                                                      surface_depth_, y0, y1, b, hair_method());
+                                 timer_.end(cmd);
+                             }});
+            steps.push_back({"resolve", [this, y0, y1, b](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "resolve");
+                                 resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_,
+                                                      out_depth_, y0, y1, b, hair_method());
+                                 timer_.end(cmd);
+                             }});
         }
-        surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
-        if (settings_.hair) {
-            if (lod_) {
-                timer_.begin(cmd, "lod");
-                lod_->record(cmd, frame_, *gpu_, 0, settings_.lod_px, true);
-                timer_.end(cmd);
-            }
-            timer_.begin(cmd, "strands.shade");
-            strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_);
-            timer_.end(cmd);
+    };
+
+    // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on the
+    // first frame and kept unless settings.cache_shadows is off (a Renderer's scene and settings do
+    // not change; the viewer makes a new one when they do). The light views' level of detail is
+    // made with them.
+    std::vector<Step> steps;
+    const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
+    if (!mesh_shadows_valid_)
+        steps.push_back({"shadow.mesh", [&](VkCommandBuffer cmd) { shadow_.record_mesh(cmd, timer_, frame_, *gpu_); }});
+    std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
+    if (!hair_shadows_valid_) {
+        // Light views get their own level of detail with deep opacity maps, where coverage is what
+        // counts; the binary buffer marks a whole texel for any strand, so thinning or simplifying
+        // would change it: it draws every segment.
+        if (lod_ && settings_.hair && dom && settings_.hair_shadows) {
+            for (uint32_t i = 0; i < scene_.lights.size(); ++i) light_lists[i] = &lod_->list(1 + i);
+            steps.push_back({"lod.lights", [&](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "lod.lights");
+                                 for (uint32_t i = 0; i < scene_.lights.size(); ++i)
+                                     lod_->record(cmd, frame_, *gpu_, 1 + i, settings_.lod_px, true);
+                                 timer_.end(cmd);
+                             }});
         }
-        record_bands(cmd, bands_);
-    });
+        steps.push_back({"shadow.hair", [&](VkCommandBuffer cmd) {
+                             shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
+                                                 !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
+                                                 : dom ? FF_HAIR_SHADOWS_DOM
+                                                       : FF_HAIR_SHADOWS_BINARY);
+                         }});
+    }
+    steps.push_back({"surface", [&](VkCommandBuffer cmd) {
+                         surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
+                     }});
+    if (settings_.hair) {
+        if (lod_)
+            steps.push_back({"lod", [&](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "lod");
+                                 lod_->record(cmd, frame_, *gpu_, 0, settings_.lod_px, true);
+                                 timer_.end(cmd);
+                             }});
+        steps.push_back({"strands.shade", [&](VkCommandBuffer cmd) {
+                             timer_.begin(cmd, "strands.shade");
+                             strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_);
+                             timer_.end(cmd);
+                         }});
+    }
+    band_steps(steps);
+    run_steps(steps);
     mesh_shadows_valid_ = settings_.cache_shadows;
     hair_shadows_valid_ = settings_.cache_shadows;
-    collect();
 
     // Did a band overflow the node pool? Then split the frame finer and build the lists again
     // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
@@ -251,11 +283,9 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         uint32_t next = uint32_t(std::min<uint64_t>(h, (uint64_t(bands_) * worst * 5 / 4) / strands_.capacity + 1));
         bands_ = std::max(next, bands_ + 1);
         ++retries;
-        ctx_->run([&](VkCommandBuffer cmd) {
-            timer_.begin_frame(cmd);
-            record_bands(cmd, bands_);
-        });
-        collect();
+        std::vector<Step> again;
+        band_steps(again);
+        run_steps(again);
     }
 
     FrameImage img;

@@ -42,7 +42,6 @@ public:
 
 private:
     Renderer() = default;
-    void record_bands(VkCommandBuffer cmd, uint32_t bands);
     uint32_t hair_method() const;  // FF_HAIR_* for the strand and resolve passes
     Result<FrameImage> render_reference(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress);
 
