@@ -39,7 +39,7 @@ def main():
             for lod in ("on", "off"):
                 stats, img = r.render(scene, ["--hair-shadows", mode, "--lod", lod], f"{name}_{mode}_lod{lod}")
                 err = bm.errors(ref, img, metric)
-                row = {"scene": name, "hair_shadows": mode, "lod": lod, "gpu_ms": round(stats["gpu_ms"], 1),
+                row = {"scene": name, "hair_shadows": mode, "lod": lod, "frame_ms": round(stats["wall_ms"], 1),
                        "flip": round(err["flip"], 5), "rmse": round(err["rmse"], 5),
                        "passes": ";".join(f"{k}={v:.1f}" for k, v in stats["passes_ms"].items())}
                 rows.append(row)
