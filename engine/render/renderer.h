@@ -1,5 +1,6 @@
 // One frame of filiform, as a short sequence of passes (README "How a frame is made"):
-//   shadow.mesh -> shadow.hair -> shadow.composite -> surface -> [strands -> resolve] per band
+//   [shadow.mesh -> (lod.lights) -> shadow.hair (-> shadow.opacity) -> shadow.composite]  first frame
+//   surface -> lod -> strands.shade -> [strands -> resolve] per band                       every frame
 // The CLI, the viewer and the tests all render through this class.
 #pragma once
 
