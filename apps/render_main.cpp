@@ -38,7 +38,7 @@ static const char* usage =
     "  --shadow-cache on|off    keep shadow buffers between frames (default on; off remakes them every\n"
     "                           frame, as moving hair needs: what --frames timings then include)\n"
     "  --lod on|off             level of detail (default on): cull, thin and simplify strands per view\n"
-    "  --lod-px E               level-of-detail error, pixels (default 0.5): strands thinner are thinned\n"
+    "  --lod-px E               level-of-detail error, pixels (default 0.25): strands thinner are thinned\n"
     "                           stochastically and widened; polylines simplified to within E / 2\n"
     "  --no-hair                render the hairless scene only\n"
     "  --frames N               render N frames; N > 1 reports per-pass medians of frames 2..N\n"

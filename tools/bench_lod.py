@@ -67,7 +67,7 @@ def main():
         prev, deltas = None, []
         for i in range(a.dolly_frames):
             scene = at_distance(base, 3.0 + 0.5 * i / max(a.dolly_frames - 1, 1))
-            _, img = r.render(scene, ["--lod", mode], f"dolly_{mode}_{i}", frames=2)
+            _, img = r.render(scene, ["--lod", mode, "--lod-px", "0.5"], f"dolly_{mode}_{i}", frames=2)
             cur = srgb(img)
             if prev is not None:
                 deltas.append(float(np.mean(np.abs(cur - prev))))

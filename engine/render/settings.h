@@ -48,7 +48,7 @@ struct RenderSettings {
     // projected thinner than lod_px are stochastically thinned and widened, and polylines are
     // simplified to within lod_px / 2. One setting, in pixels (texels for shadow buffers).
     bool lod = true;
-    float lod_px = 0.5f;
+    float lod_px = 0.25f;
     bool spatial_order = true;       // submit strands in Morton order (speed only; tests turn it off)
 };
 
