@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tools/bench_lod.py [--build build] [--out bench_out/lod] [--scale 1.0] [--frames 3]
 
-For each distance: GPU milliseconds per frame (medians of frames 2..N) with `--lod off` and `--lod on`,
+For each distance: GPU milliseconds per frame (medians of frames 2..N) with `--lod off` and `--lod on --lod-px 0.5`,
 and the FLIP of the LOD image against the full-detail image of the same method (the change LOD makes).
 Then a slow dolly-out (8 frames from 3x to 3.5x distance): flicker = mean |frame-to-frame change| of
 the LOD sequence minus that of the full-detail sequence (LOD must not add popping).
@@ -50,7 +50,7 @@ def main():
     for factor in (1, 3, 10):
         scene = at_distance(base, factor)
         s_off, img_off = r.render(scene, ["--lod", "off"], f"head_{factor}x_off")
-        s_on, img_on = r.render(scene, ["--lod", "on"], f"head_{factor}x_on")
+        s_on, img_on = r.render(scene, ["--lod", "on", "--lod-px", "0.5"], f"head_{factor}x_on")
         f = metric(srgb(img_off), srgb(img_on))
         row = {"distance": factor, "gpu_ms_full": round(s_off["gpu_ms"], 1), "gpu_ms_lod": round(s_on["gpu_ms"], 1),
                "speedup": round(s_off["gpu_ms"] / s_on["gpu_ms"], 2), "flip_lod_vs_full": round(f, 5),
