@@ -42,7 +42,7 @@ static const char* usage =
     "                           stochastically and widened; polylines simplified to within E / 2\n"
     "  --no-hair                render the hairless scene only\n"
     "  --frames N               render N frames; N > 1 reports per-pass medians of frames 2..N\n"
-    "  --stats FILE             write per-pass GPU milliseconds and counts as JSON\n"
+    "  --stats FILE             write per-pass milliseconds and counts as JSON\n"
     "  --validation             enable the Khronos validation layer (also FF_VALIDATION=1)\n"
     "  -q, --quiet              print errors only\n";
 

@@ -55,8 +55,10 @@ struct RenderSettings {
 struct FrameStats {
     std::string device;
     std::string surface_path;            // "rayquery" or "bvh"
-    std::vector<std::pair<std::string, double>> passes;  // GPU milliseconds per pass
-    double gpu_ms = 0.0;                 // sum of the passes
+    // Milliseconds per pass: GPU timestamps on a GPU; on a CPU device (lavapipe) each pass is its own
+    // submission timed on the host, because its timestamps do not bracket a pass's work.
+    std::vector<std::pair<std::string, double>> passes;
+    double gpu_ms = 0.0;                 // sum of the passes (the frame's device time)
     double wall_ms = 0.0;                // CPU wall time of the frame (submit to readback)
     uint32_t width = 0, height = 0;
     uint64_t triangles = 0, strands = 0, segments = 0;
