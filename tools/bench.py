@@ -21,10 +21,11 @@ import sys
 import tempfile
 
 
-def head_scene(strands, segments):
+def head_scene(strands, segments, width=1280, height=720, background_alpha=1):
+    """The dense-head scene (shared with bench_methods.py): strands x segments on a head, spot + fill."""
     return {
-        "camera": {"eye": [0, 1.75, 2.9], "target": [0, 1.2, 0], "fov_y": 35, "width": 1280, "height": 720},
-        "background": [0.55, 0.62, 0.7, 1], "ambient": [0.08, 0.08, 0.08],
+        "camera": {"eye": [0, 1.75, 2.9], "target": [0, 1.2, 0], "fov_y": 35, "width": width, "height": height},
+        "background": [0.55, 0.62, 0.7, background_alpha], "ambient": [0.08, 0.08, 0.08],
         "lights": [
             {"type": "spot", "position": [1.2, 3.0, 1.6], "direction": [-1.2, -1.6, -1.6], "cone_deg": 25,
              "color": [1, 0.97, 0.92], "intensity": 1.8},

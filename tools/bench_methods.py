@@ -41,6 +41,7 @@ import zlib
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench  # noqa: E402  (tools/bench.py: the shared head scene)
 import flip  # noqa: E402  (tools/flip.py)
 
 COLUMNS = ["scene", "method", "setting", "gpu_ms", "wall_ms", "peak_mem_MiB", "rmse", "psnr", "alpha_rmse", "flip",
@@ -140,21 +141,9 @@ def wisps_scene(scale, count=300):
 
 
 def head_scene(scale, count=50000, segments=32):
-    """The dense head of tools/bench.py: 50K strands x 32 segments, spot + directional light."""
-    return {
-        "camera": _camera([0, 1.75, 2.9], [0, 1.2, 0], 35, scale),
-        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
-        "lights": [
-            {"type": "spot", "position": [1.2, 3.0, 1.6], "direction": [-1.2, -1.6, -1.6], "cone_deg": 25,
-             "color": [1, 0.97, 0.92], "intensity": 1.8},
-            {"type": "directional", "direction": [-0.6, -0.4, -0.7], "color": [0.85, 0.9, 1], "intensity": 0.35}],
-        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.5, 0.48, 0.45]},
-                   {"shape": "sphere", "radius": 0.3, "translate": [0, 1.4, 0], "color": [0.75, 0.55, 0.45]}],
-        "hair": [{"generator": "scalp", "seed": 1, "count": count, "segments": segments, "length": 0.55,
-                  "wave": 0.004, "curl_period": 0.25, "fall": 0.95, "sphere": {"center": [0, 1.4, 0], "radius": 0.3},
-                  "coverage_deg": 100, "thickness": 0.0008, "diffuse": [0.16, 0.09, 0.045],
-                  "specular": [0.22, 0.19, 0.16], "shininess": 60, "shift_deg": 4}],
-    }
+    """The dense head of tools/bench.py (50K strands x 32 segments, spot + directional light), over a
+    transparent background."""
+    return bench.head_scene(count, segments, round(FULL_W * scale), round(FULL_H * scale), background_alpha=0)
 
 
 def sun(elevation_deg, azimuth_deg=35.0):
