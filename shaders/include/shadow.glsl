@@ -49,17 +49,31 @@ float pcf_weight(uint i, uint k, float f) {
     return 1.0;
 }
 
-// Lit fraction of light L at world point p with normalized-depth bias `bias`.
-float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
-    vec4 q = light_project(L, p);
-    uint res = L.shadow.y;
-    if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return 1.0;  // outside the map: unshadowed
-    vec2 tc = (q.xy * 0.5 + 0.5) * float(res);
+// The (k + 1) x (k + 1) texels a PCF lookup of world point p reads: first texel, weight fractions
+// and the biased depth to compare. False outside the map (unshadowed).
+struct PcfFootprint {
     int fx, fy;
     float ax, ay;
-    pcf_weights_1d(tc.x, k, fx, ax);
-    pcf_weights_1d(tc.y, k, fy, ay);
-    float d = q.z - bias;
+    float d;
+};
+
+bool pcf_footprint(GpuLight L, vec3 p, float bias, uint k, out PcfFootprint f) {
+    vec4 q = light_project(L, p);
+    if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return false;
+    vec2 tc = (q.xy * 0.5 + 0.5) * float(L.shadow.y);
+    pcf_weights_1d(tc.x, k, f.fx, f.ax);
+    pcf_weights_1d(tc.y, k, f.fy, f.ay);
+    f.d = q.z - bias;
+    return true;
+}
+
+// Lit fraction of light L at world point p with normalized-depth bias `bias`.
+float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
+    PcfFootprint fp;
+    if (!pcf_footprint(L, p, bias, k, fp)) return 1.0;
+    uint res = L.shadow.y;
+    int fx = fp.fx, fy = fp.fy;
+    float ax = fp.ax, ay = fp.ay, d = fp.d;
     float lit = 0.0;
     for (uint j = 0u; j <= k; ++j) {
         int ty = clamp(fy + int(j), 0, int(res) - 1);
@@ -81,15 +95,11 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
 // hair d0 (the last layer also everything beyond); a point at depth d sees the layers before its
 // own and the part of its own layer in front of it (linear within a layer).
 float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
-    vec4 q = light_project(L, p);
+    PcfFootprint fp;
+    if (!pcf_footprint(L, p, bias, k, fp)) return 1.0;
     uint res = L.shadow.y;
-    if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return 1.0;
-    vec2 tc = (q.xy * 0.5 + 0.5) * float(res);
-    int fx, fy;
-    float ax, ay;
-    pcf_weights_1d(tc.x, k, fx, ax);
-    pcf_weights_1d(tc.y, k, fy, ay);
-    float d = q.z - bias;
+    int fx = fp.fx, fy = fp.fy;
+    float ax = fp.ax, ay = fp.ay, d = fp.d;
     uint layers = frame.shadow_mode.y;
     float spacing = dom_spacing(L);
     uint plane = res * res;
