@@ -27,14 +27,6 @@ uint dom_sigma(uint i) { return dom[i]; }
 #include "hair_shading.glsl"
 #include "strand_geometry.glsl"
 
-// Unit tangent at point p between neighbours q (before) and r (after); either may equal p.
-vec3 tangent(vec3 q, vec3 p, vec3 r) {
-    vec3 t = vec3(0.0);
-    if (dot(p - q, p - q) > 0.0) t += normalize(p - q);
-    if (dot(r - p, r - p) > 0.0) t += normalize(r - p);
-    return dot(t, t) > 0.0 ? normalize(t) : vec3(0.0, 1.0, 0.0);
-}
-
 void main() {
     for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         GpuDrawSegment seg = segments[s];

@@ -174,9 +174,8 @@ void main() {
                     continue;
                 }
                 vec3 a = points[seg.x].xyz, bpt = points[seg.x + 1u].xyz;
-                vec3 t = normalize(bpt - a);
                 vec3 tan0, tan1;
-                segment_tangents(seg, t, tan0, tan1);
+                segment_tangents(seg, tan0, tan1);
                 vec3 tt = normalize(mix(tan0, tan1, u));
                 vec3 axis_p = mix(a, bpt, u);
                 GpuHairMaterial m = hair_materials[strand_material[seg.y & FF_SEG_STRAND_MASK]];

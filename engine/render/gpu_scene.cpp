@@ -207,8 +207,6 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     FF_TRY(cb, vk::upload_new(ctx, std::span<const glm::vec4>(colors), 0, "hair colours"));
     FF_TRY(sb, vk::upload_new(ctx, std::span<const glm::uvec2>(segs), 0, "hair segments"));
     FF_TRY(smb, vk::upload_new(ctx, std::span<const uint32_t>(geo.strand_material), 0, "strand materials"));
-    FF_TRY(ssb, vk::upload_new(ctx, std::span<const glm::uvec2>(strand_segs), 0, "strand segment ranges"));
-    s.strand_segments = std::move(ssb);
     s.drawn_strand_count = uint32_t(strand_segs.size());
 
     // The full-detail draw list: every segment with its neighbours (GpuDrawSegment), width scale 1.
@@ -220,13 +218,8 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     }
     FF_TRY(dsb, vk::upload_new(ctx, std::span<const gpu::GpuDrawSegment>(draw), 0, "draw segments"));
     FF_TRY(dst, vk::upload_new(ctx, std::span<const glm::uvec2>(strand_segs), 0, "draw strands"));
-    std::vector<uint32_t> counts(FF_LOD_COUNT, 0u);
-    counts[FF_LOD_SEGMENTS] = uint32_t(segs.size());
-    counts[FF_LOD_STRANDS] = uint32_t(strand_segs.size());
-    FF_TRY(dcb, vk::upload_new(ctx, std::span<const uint32_t>(counts), 0, "draw counts"));
     s.full.segments = std::move(dsb);
     s.full.strands = std::move(dst);
-    s.full.counts = std::move(dcb);
     s.full.capacity_segments = uint32_t(segs.size());
     s.full.capacity_strands = uint32_t(strand_segs.size());
     FF_TRY(hmb, vk::upload_new(ctx, std::span<const gpu::GpuHairMaterial>(hm), 0, "hair materials"));

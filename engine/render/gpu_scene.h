@@ -11,8 +11,9 @@ namespace ff {
 
 // A Vulkan acceleration structure and the buffer that holds it.
 // A list of strand segments as drawn from one view (GpuDrawSegment, the full list's layout with empty
-// slots), the per-strand (first, count) ranges in it, and its statistics (FF_LOD_COUNT uints). The
-// full-detail list belongs to the scene; the level-of-detail pass writes one per view.
+// slots), the per-strand (first, count) ranges in it, and, for lists the level-of-detail pass writes
+// (one per view), its statistics (FF_LOD_COUNT uints). The full-detail list belongs to the scene and
+// has no statistics buffer: its counts are the scene's.
 struct DrawList {
     vk::Buffer segments, strands, counts;
     uint32_t capacity_segments = 0, capacity_strands = 0;
@@ -42,9 +43,9 @@ struct GpuScene {
     bool has_tlas = false;
     // Strands.
     vk::Buffer points, colors, segments, strand_material, hair_materials;
-    vk::Buffer strand_segments;      // per drawn strand (>= 1 segment), GPU order: (first segment, count)
-    uint32_t drawn_strand_count = 0;
-    DrawList full;                   // every segment at full detail (strands = strand_segments' ranges)
+    uint32_t drawn_strand_count = 0;  // strands with >= 1 segment
+    DrawList full;                    // every segment at full detail; full.strands: per drawn strand, GPU
+                                      // order, (first segment, count) — also what the LOD pass walks
     uint32_t point_count = 0, segment_count = 0, strand_count = 0;
     // CPU copies of what the reference tracer builds its BVH from (triangle soup, segment records
     // in GPU order, points with diameters).

@@ -38,7 +38,7 @@ void LodPass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScen
     vkCmdFillBuffer(cmd, l.counts.handle, 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cmd);  // counters cleared before the appends
     if (scene.drawn_strand_count > 0) {
-        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.strand_segments}, {&scene.segments}, {&l.segments},
+        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.full.strands}, {&scene.segments}, {&l.segments},
                              {&l.strands}, {&l.counts}});
         struct {
             uint32_t strands, view;

@@ -75,4 +75,19 @@ inline CameraDesc ground_camera(uint32_t w, uint32_t h, float world_width) {
     return c;
 }
 
+// The ground seen from straight above (ground_camera, one unit per pixel), ambient 0.1, and one
+// directional light at 45 degrees travelling down and toward +Z; the ground plane has the given
+// albedo and size and is already in b.
+inline Scene lit_ground(uint32_t w, uint32_t h, glm::vec3 albedo, glm::vec2 plane_size, GeoBuilder& b) {
+    Scene s = matte_scene(ground_camera(w, h, float(w)));
+    s.ambient = glm::vec3(0.1f);
+    LightDesc l;
+    l.direction = glm::normalize(glm::vec3(0.0f, -1.0f, 1.0f));
+    s.lights = {l};
+    Mesh plane = make_plane(plane_size);
+    plane.color = albedo;
+    b.mesh(plane);
+    return s;
+}
+
 }  // namespace ff::test

@@ -367,15 +367,8 @@ class ShadowStrandOnPlane : public GpuTest {};
 TEST_F(ShadowStrandOnPlane, ShadowUnderStrand) {
     const uint32_t W = 128, H = 96;
     const glm::vec3 albedo(0.5f, 0.6f, 0.7f);
-    Scene s = matte_scene(ground_camera(W, H, float(W)));
-    s.ambient = glm::vec3(0.1f);
-    LightDesc l;
-    l.direction = glm::normalize(glm::vec3(0.0f, -1.0f, 1.0f));
-    s.lights = {l};
     GeoBuilder b;
-    Mesh plane = make_plane({140.0f, 110.0f});
-    plane.color = albedo;
-    b.mesh(plane);
+    Scene s = test::lit_ground(W, H, albedo, {140.0f, 110.0f}, b);
     const float zs = -20.5f, h = 10.0f;
     b.strand(line({-70, h, zs}, {70, h, zs}, 14), 3.0f, glm::vec3(0.5f), 0.0f, b.material(glm::vec3(1.0f)));
     RenderSettings rs = fast_settings();
@@ -465,15 +458,8 @@ TEST_P(ShadowMeshOnMesh, SphereShadowOnPlane) {
     const uint32_t W = 128, H = 128;
     const float R = 12.0f, h = 30.0f;
     const glm::vec3 albedo(0.5f, 0.6f, 0.7f), C(0.0f, h, 0.0f);
-    Scene s = matte_scene(ground_camera(W, H, float(W)));
-    s.ambient = glm::vec3(0.1f);
-    LightDesc l;
-    l.direction = glm::normalize(glm::vec3(0.0f, -1.0f, 1.0f));
-    s.lights = {l};
     GeoBuilder b;
-    Mesh plane = make_plane({160.0f, 160.0f});
-    plane.color = albedo;
-    b.mesh(plane);
+    Scene s = test::lit_ground(W, H, albedo, {160.0f, 160.0f}, b);
     Mesh sphere = make_sphere(R, 48);
     apply_placement(sphere, 1.0f, C);
     b.mesh(sphere);
@@ -485,7 +471,7 @@ TEST_P(ShadowMeshOnMesh, SphereShadowOnPlane) {
     ASSERT_FALSE(img.rgba.empty());
     EXPECT_EQ(st.surface_path, GetParam() == SurfacePath::bvh ? "bvh" : "rayquery");
 
-    const glm::vec3 to_light = -l.direction;
+    const glm::vec3 to_light = -s.lights[0].direction;
     const float margin = 2.5f;
     int inside = 0, outside = 0, bad = 0;
     for (int y = 0; y < int(H) && bad < 10; ++y) {
