@@ -34,7 +34,12 @@ static const char* usage =
     "  --hair-shadows MODE      binary (the seed's composite buffer, default: hair is an opaque occluder),\n"
     "                           dom (deep opacity maps: fractional hair shadows) or none\n"
     "  --dom-layers N           deep opacity layers (default 4)\n"
-    "  --dom-spacing S          deep opacity layer spacing, world units (default: hair bounds diagonal / 2N)\n"
+    "  --dom-res N              deep opacity maps' resolution per light (default 1024; their window fits\n"
+    "                           the hair, so their texels are finer than the --shadow-res map's)\n"
+    "  --dom-spacing S          first layer's thickness, world units (default: one deep-opacity texel)\n"
+    "  --dom-growth G           each layer G times the one before (default: the layers span the hair)\n"
+    "  --dom-tile T             nearest hair depth kept per T x T texels: 1, 2 (default), 4, 8, 16\n"
+    "  --dom-pcf K              deep opacity filter, texels per side (default 1: bilinear)\n"
     "  --shadow-cache on|off    keep shadow buffers between frames (default on; off remakes them every\n"
     "                           frame, as moving hair needs: what --frames timings then include)\n"
     "  --lod on|off             level of detail (default on): cull, thin and simplify strands per view\n"
@@ -192,6 +197,18 @@ int main(int argc, char** argv) {
             float f = v ? std::strtof(v, &end) : 0.0f;
             if (!v || *end || !(f > 0.0f) || !std::isfinite(f)) return bad("--dom-spacing: expects a positive number (world units)");
             settings.dom_spacing = f;
+        } else if (a == "--dom-res") {
+            if (!uint_opt(settings.dom_res)) return bad("--dom-res: expects a positive integer");
+        } else if (a == "--dom-tile") {
+            if (!uint_opt(settings.dom_tile)) return bad("--dom-tile: expects a positive integer");
+        } else if (a == "--dom-pcf") {
+            if (!uint_opt(settings.dom_pcf)) return bad("--dom-pcf: expects a positive integer");
+        } else if (a == "--dom-growth") {
+            const char* v = value();
+            char* end = nullptr;
+            float f = v ? std::strtof(v, &end) : 0.0f;
+            if (!v || *end || !(f >= 1.0f) || !std::isfinite(f)) return bad("--dom-growth: expects a number >= 1");
+            settings.dom_growth = f;
         } else if (a == "--shadow-cache") {
             const char* v = value();
             std::string m = v ? v : "";

@@ -44,15 +44,15 @@ vec4 view_project(vec3 p) {
         return vec4(s.xy, camera_pixels_per_unit(frame.camera, max(s.z, NEAR)), s.z > NEAR ? 1.0 : 0.0);
     }
     GpuLight L = frame.lights[pc.view - 1u];
-    vec4 q = light_project(L, p);
-    float res = float(L.shadow.y);
+    vec4 q = hair_project(L, p);
+    float res = float(L.shadow.w);
     bool front = uint(L.origin.w) != FF_LIGHT_SPOT || q.w > L.depth.x;
-    return vec4((q.xy * 0.5 + 0.5) * res, 1.0 / light_texel_size(L, max(q.w, 1e-6)), front ? 1.0 : 0.0);
+    return vec4((q.xy * 0.5 + 0.5) * res, 1.0 / hair_texel_size(L, max(q.w, 1e-6)), front ? 1.0 : 0.0);
 }
 
 vec2 view_size() {
     if (pc.view == 0u) return vec2(frame.camera.size.xy);
-    return vec2(float(frame.lights[pc.view - 1u].shadow.y));
+    return vec2(float(frame.lights[pc.view - 1u].shadow.w));
 }
 
 uint hash(uint x) {

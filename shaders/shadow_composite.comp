@@ -1,14 +1,34 @@
 #version 460
 // Composite scene-and-hair shadow buffer (seed Fig. 13.2c): per texel, the nearer of the hairless
-// depth and the hair depth.
+// depth and the hair depth (mode FF_HAIR_SHADOWS_BINARY; both maps share one projection). With deep
+// opacity maps (FF_HAIR_SHADOWS_DOM) the composite is the hairless map alone (copied by the caller:
+// hair shadows come from the layers), and each hair texel's layers become running sums of optical
+// depth here, so a lookup reads two layers instead of all of them.
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 layout(local_size_x = FF_LINEAR_GROUP) in;
 layout(set = 0, binding = 0, std430) readonly buffer Mesh { float mesh_depth[]; };
 layout(set = 0, binding = 1, std430) readonly buffer Hair { uint hair_depth[]; };
 layout(set = 0, binding = 2, std430) writeonly buffer Composite { float composite[]; };
-layout(push_constant) uniform Push { uint count; } pc;
+layout(set = 0, binding = 3, std430) buffer Opacity { uint dom[]; };
+layout(push_constant) uniform Push {
+    uint count;   // texels of all lights
+    uint mode;    // FF_HAIR_SHADOWS_BINARY or FF_HAIR_SHADOWS_DOM
+    uint layers;  // deep-opacity layers per light
+    uint plane;   // hair-map texels per light
+} pc;
 void main() {
-    for (uint i = gl_GlobalInvocationID.x; i < pc.count; i += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
-        composite[i] = min(mesh_depth[i], uintBitsToFloat(hair_depth[i]));
+    for (uint i = gl_GlobalInvocationID.x; i < pc.count; i += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+        if (pc.mode != FF_HAIR_SHADOWS_DOM) {
+            composite[i] = min(mesh_depth[i], uintBitsToFloat(hair_depth[i]));
+            continue;
+        }
+        uint light = i / pc.plane, texel = i - light * pc.plane;
+        uint at = light * pc.layers * pc.plane + texel;
+        uint sum = 0u;
+        for (uint l = 0u; l < pc.layers; ++l, at += pc.plane) {
+            sum += dom[at];
+            dom[at] = sum;
+        }
+    }
 }

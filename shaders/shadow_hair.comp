@@ -8,7 +8,7 @@
 //  mode FF_HAIR_MAP_OPACITY: deep opacity maps (Yuksel & Keyser 2008). Each texel the segment
 //    crosses receives the optical depth -ln(1 - c) of the segment's coverage c of that texel
 //    (its width times its length inside the texel, over the texel's area, times its opacity),
-//    into the layer its depth falls in, counted from the texel's nearest hair depth. Optical depth
+//    into the layer its depth falls in, counted from the texel's nearest hair depth (shadow.glsl). Optical depth
 //    adds where transmittance multiplies; it is stored in fixed point (FF_DOM_SCALE) for uint atomics.
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
@@ -20,7 +20,12 @@ layout(set = 0, binding = 3, std430) buffer Hair { uint hair_depth[]; };
 layout(set = 0, binding = 4, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 5, std430) buffer Opacity { uint dom[]; };
 layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };  // per strand: (first, count) in the draw list
-layout(push_constant) uniform Push { uint light; uint strand_count; uint mode; } pc;
+layout(push_constant) uniform Push {
+    uint light;
+    uint strand_count;
+    uint mode;
+    uint res;  // the map drawn: the hair depth map's (coarser by FF_DOM nearest tiles with deep opacity) or the layers'
+} pc;
 
 float shadow_texel(uint i) { return 0.0; }
 #include "shadow.glsl"
@@ -29,17 +34,16 @@ float shadow_texel(uint i) { return 0.0; }
 void deposit(GpuLight L, uint res, ivec2 t, float d, float coverage) {
     if (t.x < 0 || t.y < 0 || t.x >= int(res) || t.y >= int(res) || coverage <= 0.0) return;
     uint texel = uint(t.y) * res + uint(t.x);
-    uint at = L.shadow.x + texel;
-    uint bits = floatBitsToUint(d);
     if (pc.mode == FF_HAIR_MAP_DEPTH) {
         // Dense hair hits the same texels many times: a plain read skips most atomics.
+        uint at = pc.light * res * res + texel, bits = floatBitsToUint(d);
         if (hair_depth[at] > bits) atomicMin(hair_depth[at], bits);
         return;
     }
     uint layers = frame.shadow_mode.y;
-    float d0 = uintBitsToFloat(hair_depth[at]);
-    float x = (d - d0) / dom_spacing(L);
-    uint k = uint(clamp(floor(x), 0.0, float(layers - 1u)));
+    float d0 = uintBitsToFloat(hair_depth[dom_nearest_index(pc.light, res, frame.shadow_mode.w, uvec2(t))]);
+    float start, thick;
+    uint k = min(dom_layer(max(d - d0, 0.0) / dom_spacing(L), dom_growth(L), layers, start, thick), layers - 1u);
     float sigma = -log(1.0 - min(coverage, 0.999));
     atomicAdd(dom[(pc.light * layers + k) * res * res + texel], uint(sigma * FF_DOM_SCALE + 0.5));
 }
@@ -53,22 +57,23 @@ struct Run {
     float depth;  // normalized depth where the walk entered the cell
     vec2 across;  // unit vector across the line
     int m;        // texels across the strand's width
-    float w_each; // width covered in each of them, texels
+    float w_edge; // width covered in each of the outer two (the inner ones are covered fully), texels
     float opacity;
 };
 
 void flush(GpuLight L, uint res, Run r) {
     if (r.m == 0) return;
-    float cov = pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : min(r.w_each * r.len, 1.0) * r.opacity;
     for (int k = 0; k < r.m; ++k) {
         vec2 off = (float(k) - 0.5 * float(r.m - 1)) * r.across;
+        float w = k == 0 || k == r.m - 1 ? r.w_edge : 1.0;
+        float cov = pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : min(w * r.len, 1.0) * r.opacity;
         deposit(L, res, ivec2(floor(vec2(r.cell) + 0.5 + off)), r.depth, cov);
     }
 }
 
 void draw_segment(uint s, inout Run run) {
     GpuLight L = frame.lights[pc.light];
-    uint res = L.shadow.y;
+    uint res = pc.res;
     GpuDrawSegment seg = segments[s];
     uint ip, ia, ib, in_;
     draw_points(seg, ip, ia, ib, in_);
@@ -77,22 +82,24 @@ void draw_segment(uint s, inout Run run) {
     a.w *= widen;
     b.w *= widen;
     float opacity = 0.5 * (colors[ia].a + colors[ib].a);
-    vec4 qa = light_project(L, a.xyz), qb = light_project(L, b.xyz);
+    vec4 qa = hair_project(L, a.xyz), qb = hair_project(L, b.xyz);
     if (qa.w <= L.depth.x && qb.w <= L.depth.x) return;  // behind a spot light
     // Clip to the near plane so the perspective divide stays finite.
     if (qa.w <= L.depth.x || qb.w <= L.depth.x) {
         float t = (L.depth.x * 1.0001 - qa.w) / (qb.w - qa.w);
         vec3 c = mix(a.xyz, b.xyz, t);
-        if (qa.w <= L.depth.x) { qa = light_project(L, c); a.xyz = c; }
-        else { qb = light_project(L, c); b.xyz = c; }
+        if (qa.w <= L.depth.x) { qa = hair_project(L, c); a.xyz = c; }
+        else { qb = hair_project(L, c); b.xyz = c; }
     }
     vec2 ta = (qa.xy * 0.5 + 0.5) * float(res);
     vec2 tb = (qb.xy * 0.5 + 0.5) * float(res);
-    // Width in texels (at the nearer end). It spans m texels across the line (m = 1 when thinner
-    // than a texel), each covered w / m of its width: the deposited area is exactly w x length.
-    float w = 0.5 * (a.w + b.w) / light_texel_size(L, max(min(qa.w, qb.w), 1e-6));
-    int m = int(clamp(ceil(w), 1.0, 9.0));
-    float w_each = min(w / float(m), 1.0);
+    // Width w in texels (at the nearer end). It spans m = ceil(w) texels across the line, centred on
+    // it: the inner m - 2 covered fully, the outer two (w - m + 2) / 2 each (w itself when m = 1),
+    // so the deposited area is exactly w x length (up to 32 texels across; a wider strand is drawn
+    // 32 texels wide).
+    float w = 0.5 * (a.w + b.w) / hair_texel_size(L, max(min(qa.w, qb.w), 1e-6)) * float(L.shadow.w) / float(res);
+    int m = int(clamp(ceil(w), 1.0, 32.0));
+    float w_edge = m == 1 ? w : min(0.5 * (w - float(m) + 2.0), 1.0);
     vec2 dir2 = tb - ta;
     float line_len = length(dir2);
     vec2 across = line_len > 0.0 ? vec2(-dir2.y, dir2.x) / line_len : vec2(1.0, 0.0);
@@ -122,7 +129,7 @@ void draw_segment(uint s, inout Run run) {
             // Light-space depth where the walk enters the texel: linear in an orthographic map,
             // 1/z linear in a perspective one.
             float z = spot ? 1.0 / mix(1.0 / qa.w, 1.0 / qb.w, t) : mix(qa.w, qb.w, t);
-            run = Run(cell, run_len, max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0), across, m, w_each, opacity);
+            run = Run(cell, run_len, max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0), across, m, w_edge, opacity);
         }
         if (t_next >= 1.0) break;
         t = t_next;
@@ -145,6 +152,6 @@ void main() {
         run.cell = ivec2(-1000000);
         for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, run);
         GpuLight L = frame.lights[pc.light];
-        flush(L, L.shadow.y, run);
+        flush(L, pc.res, run);
     }
 }

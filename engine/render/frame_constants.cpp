@@ -1,6 +1,7 @@
 #include "render/frame_constants.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace ff {
@@ -35,7 +36,8 @@ gpu::GpuLight make_light(const LightDesc& l, const Bounds& bounds_in, uint32_t r
     glm::vec3 x, y;
     basis(dir, x, y);
     g.radiance = glm::vec4(l.color * l.intensity, 0.0f);
-    g.shadow = glm::uvec4(offset, res, 0, 0);
+    g.shadow = glm::uvec4(offset, res, 0, res);
+    g.hair_map = glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
     if (l.type == LightType::directional) {
         glm::vec3 c = b.center();
         float r = std::max(0.5f * glm::length(b.extent()), 1e-4f) * 1.02f;
@@ -66,6 +68,47 @@ gpu::GpuLight make_light(const LightDesc& l, const Bounds& bounds_in, uint32_t r
     return g;
 }
 
+glm::vec4 hair_window(const gpu::GpuLight& g, const Bounds& hair) {
+    const float ratio = float(g.shadow.y) / float(g.shadow.w);
+    const glm::vec4 whole(0.0f, 0.0f, 1.0f, ratio);
+    if (hair.empty()) return whole;
+    const bool spot = uint32_t(g.origin.w) == FF_LIGHT_SPOT;
+    const uint32_t res = g.shadow.w;
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (int c = 0; c < 8; ++c) {
+        glm::vec3 p((c & 1) ? hair.hi.x : hair.lo.x, (c & 2) ? hair.hi.y : hair.lo.y, (c & 4) ? hair.hi.z : hair.lo.z);
+        glm::vec3 rel = p - glm::vec3(g.origin);
+        float z = glm::dot(rel, glm::vec3(g.direction));
+        // A corner at or behind a spot light's near plane: the hair's image is unbounded there.
+        if (spot && z <= g.depth.x) return whole;
+        glm::vec2 uv(glm::dot(rel, glm::vec3(g.axis_x)) * g.axis_x.w, glm::dot(rel, glm::vec3(g.axis_y)) * g.axis_y.w);
+        if (spot) uv /= z;
+        lo = glm::min(lo, uv);
+        hi = glm::max(hi, uv);
+    }
+    lo = glm::max(lo, glm::vec2(-1.0f));
+    hi = glm::min(hi, glm::vec2(1.0f));
+    if (!(hi.x > lo.x && hi.y > lo.y)) return whole;
+    // Square texels; two texels of margin so a strand's footprint stays inside.
+    float half = 0.5f * std::max(hi.x - lo.x, hi.y - lo.y) * (1.0f + 4.0f / float(res));
+    if (!(half < 1.0f)) return whole;
+    glm::vec2 c = 0.5f * (lo + hi);
+    return glm::vec4(c, 1.0f / half, ratio * half);
+}
+
+float dom_growth_for(float first, float depth, uint32_t layers) {
+    if (layers <= 1 || !(first > 0.0f) || !(depth > first * float(layers))) return 1.0f;
+    const double target = double(depth) / double(first);
+    auto span = [&](double g) { return (std::pow(g, double(layers)) - 1.0) / (g - 1.0); };  // increasing in g
+    double lo = 1.0 + 1e-9, hi = 2.0;
+    while (span(hi) < target) hi *= 2.0;
+    for (int it = 0; it < 60; ++it) {
+        double mid = 0.5 * (lo + hi);
+        (span(mid) < target ? lo : hi) = mid;
+    }
+    return float(0.5 * (lo + hi));
+}
+
 gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds& hair_bounds, const RenderSettings& s,
                          uint32_t surface_path) {
     gpu::GpuFrame f{};
@@ -78,13 +121,32 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds&
     uint32_t mode = !s.hair_shadows ? FF_HAIR_SHADOWS_NONE
                     : s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
                                                                 : FF_HAIR_SHADOWS_BINARY;
-    f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), 0, 0);
-    float spacing = s.dom_spacing;
-    if (!(spacing > 0.0f))
-        spacing = hair_bounds.empty() ? 1.0f : std::max(glm::length(hair_bounds.extent()), 1e-6f) / (2.0f * float(f.shadow_mode.y));
+    f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), std::max(s.dom_pcf, 1u),
+                               mode == FF_HAIR_SHADOWS_DOM ? uint32_t(std::countr_zero(std::max(s.dom_tile, 1u))) : 0u);
     for (uint32_t i = 0; i < n; ++i) {
         f.lights[i] = make_light(scene.lights[i], bounds, s.shadow_res, i * s.shadow_res * s.shadow_res);
-        f.lights[i].depth.w = spacing / (f.lights[i].depth.y - f.lights[i].depth.x);
+        gpu::GpuLight& g = f.lights[i];
+        g.shadow.w = hair_map_res(s);
+        // Deep-opacity layers: the first one shadow texel thick at the front of the hair (depth
+        // resolution to match the map's lateral resolution), unless set; growing geometrically to
+        // span the hair's depth along the light.
+        const glm::vec3 dir(g.direction), origin(g.origin);
+        float z_lo = 1e30f, z_hi = -1e30f;
+        for (int c = 0; c < 8 && !hair_bounds.empty(); ++c) {
+            glm::vec3 p((c & 1) ? hair_bounds.hi.x : hair_bounds.lo.x, (c & 2) ? hair_bounds.hi.y : hair_bounds.lo.y,
+                        (c & 4) ? hair_bounds.hi.z : hair_bounds.lo.z);
+            float z = glm::dot(p - origin, dir);
+            z_lo = std::min(z_lo, z);
+            z_hi = std::max(z_hi, z);
+        }
+        const bool spot = uint32_t(g.origin.w) == FF_LIGHT_SPOT;
+        const float span = z_hi > z_lo ? z_hi - z_lo : 1.0f;
+        float first = s.dom_spacing;
+        if (mode == FF_HAIR_SHADOWS_DOM) g.hair_map = hair_window(g, hair_bounds);
+        if (!(first > 0.0f)) first = (spot ? g.depth.z * std::max(z_lo, g.depth.x) : g.depth.z) * g.hair_map.w;
+        first = std::max(first, 1e-6f);
+        g.depth.w = first / (g.depth.y - g.depth.x);
+        g.shadow.z = std::bit_cast<uint32_t>(s.dom_growth >= 1.0f ? s.dom_growth : dom_growth_for(first, span, f.shadow_mode.y));
     }
     return f;
 }

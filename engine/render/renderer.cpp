@@ -61,8 +61,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     FF_TRY(rq, use_ray_query(ctx, settings));
     if (rq && !gpu->has_tlas) return fail("surfaces: the scene was uploaded without ray-query structures");
     r->gpu_ = std::move(gpu);
-    FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, uint32_t(std::max<size_t>(scene.lights.size(), 1)),
-                                      settings.hair_shadow_mode == HairShadowMode::dom ? settings.dom_layers : 0));
+    const bool dom = settings.hair_shadow_mode == HairShadowMode::dom;
+    FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, hair_map_res(settings),
+                                      uint32_t(std::max<size_t>(scene.lights.size(), 1)), dom ? settings.dom_layers : 0,
+                                      dom ? settings.dom_tile : 1));
     r->shadow_ = std::move(shadow);
     FF_TRY(surface, SurfacePass::create(ctx, rq));
     r->surface_ = std::move(surface);

@@ -39,6 +39,10 @@ struct RenderSettings {
     bool hair_shadows = true;        // hair casts shadows (on meshes and on hair)
     HairShadowMode hair_shadow_mode = HairShadowMode::binary;  // the seed method (README "Hair shadows")
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
+    uint32_t dom_res = 1024;         // deep opacity maps' resolution (their window zooms onto the hair)
+    uint32_t dom_tile = 2;           // deep opacity: nearest hair depth kept per tile x tile texels
+    uint32_t dom_pcf = 1;            // deep-opacity filter kernel, texels per side (1 = bilinear)
+    float dom_growth = 0.0f;         // layer growth ratio; 0 = span the hair's depth
     float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
     bool hair = true;                // draw the strands at all
     // Shadow buffers do not depend on the camera: by default they are made on a renderer's first frame
@@ -76,5 +80,11 @@ struct FrameStats {
     uint64_t shadow_lod_strands = 0, shadow_lod_culled = 0, shadow_lod_thinned = 0, shadow_lod_segments = 0,
              shadow_lod_simplified = 0;
 };
+
+// The hair maps' resolution: deep opacity maps have their own; the binary composite shares the
+// hairless map's.
+inline uint32_t hair_map_res(const RenderSettings& s) {
+    return s.hair_shadow_mode == HairShadowMode::dom ? s.dom_res : s.shadow_res;
+}
 
 }  // namespace ff

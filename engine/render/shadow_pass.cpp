@@ -2,20 +2,30 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 
 #include "ff_shared.h"
 
 namespace ff {
 
-Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t lights, uint32_t dom_layers) {
+Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t hair_res, uint32_t lights,
+                                      uint32_t dom_layers, uint32_t dom_tile) {
     ShadowPass p;
     p.ctx_ = &ctx;
     p.res = res;
+    p.hair_res = hair_res;
+    p.dom_tile = dom_tile;
+    if (!std::has_single_bit(dom_tile) || dom_tile > 16 || hair_res % dom_tile != 0)
+        return fail("dom-tile: " + std::to_string(dom_tile) + " must be 1, 2, 4, 8 or 16 and divide dom-res " +
+                    std::to_string(hair_res));
     p.lights = lights;
     uint32_t limit = ctx.properties.limits.maxImageDimension2D;
     if (res < 16 || res > limit)
         return fail("shadow_res: " + std::to_string(res) + " is outside 16.." + std::to_string(limit) +
                     " (the device's largest image)");
+    if (hair_res < 16 || hair_res > 16384)
+        return fail("dom-res: " + std::to_string(hair_res) + " is outside 16..16384");
+    if (dom_layers == 0 && hair_res != res) return fail("dom-res: the binary composite needs the hair map at shadow_res");
     uint64_t bytes = uint64_t(res) * res * std::max(lights, 1u) * sizeof(float);
     uint64_t range = ctx.properties.limits.maxStorageBufferRange;
     if (bytes > range)
@@ -23,19 +33,24 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
                     std::to_string(bytes >> 20) + " MiB per shadow buffer, over the device's storage buffer limit of " +
                     std::to_string(range >> 20) + " MiB; lower --shadow-res");
     FF_TRY(mesh, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hairless shadow"));
-    FF_TRY(hair, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hair shadow"));
+    const uint64_t hair_bytes = uint64_t(hair_res) * hair_res * std::max(lights, 1u) * sizeof(float);
+    if (hair_bytes > range)
+        return fail("dom-res: " + std::to_string(lights) + " light(s) at " + std::to_string(hair_res) + "^2 need " +
+                    std::to_string(hair_bytes >> 20) + " MiB per hair map, over the device's storage buffer limit of " +
+                    std::to_string(range >> 20) + " MiB; lower --dom-res");
+    FF_TRY(hair, vk::Buffer::create(ctx, hair_bytes, 0, vk::Memory::gpu, "hair shadow"));
     FF_TRY(comp, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "composite shadow"));
     p.mesh_depth = std::move(mesh);
     p.hair_depth = std::move(hair);
     p.composite = std::move(comp);
     // Deep opacity maps: without them a minimal placeholder keeps the bindings valid.
     p.dom_layers = dom_layers;
-    uint64_t dom_bytes = dom_layers ? bytes * dom_layers : 16;
+    uint64_t dom_bytes = dom_layers ? hair_bytes * dom_layers : 16;
     if (dom_bytes > range)
         return fail("dom-layers: " + std::to_string(dom_layers) + " deep-opacity layers for " + std::to_string(lights) +
-                    " light(s) at " + std::to_string(res) + "^2 need " + std::to_string(dom_bytes >> 20) +
+                    " light(s) at " + std::to_string(hair_res) + "^2 need " + std::to_string(dom_bytes >> 20) +
                     " MiB, over the device's storage buffer limit of " + std::to_string(range >> 20) +
-                    " MiB; lower --shadow-res or --dom-layers");
+                    " MiB; lower --dom-res or --dom-layers");
     FF_TRY(dom, vk::Buffer::create(ctx, dom_bytes, 0, vk::Memory::gpu, "deep opacity"));
     p.opacity = std::move(dom);
     FF_TRY(img, vk::Image::create(ctx, res, res, VK_FORMAT_D32_SFLOAT,
@@ -50,11 +65,11 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t l
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            3 * sizeof(uint32_t)));
+                                            4 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            sizeof(uint32_t)));
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                            4 * sizeof(uint32_t)));
     p.mesh_ = std::move(mesh_pipe);
     p.hair_ = std::move(hair_pipe);
     p.composite_ = std::move(comp_pipe);
@@ -123,12 +138,16 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
     FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
     const bool draw = mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0;
     const uint32_t groups = std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+    // The binary composite's hair map is at the hairless map's resolution; deep opacity draws its
+    // nearest depths per tile, then the layers at full hair resolution.
+    const uint32_t tile = mode == FF_HAIR_SHADOWS_DOM ? dom_tile : 1u;
     auto dispatch_all = [&](uint32_t map_mode) {
         for (uint32_t i = 0; i < lights; ++i) {
             const DrawList& l = *lists[i];
             hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
                              {&l.strands}});
-            uint32_t push[3] = {i, l.capacity_strands, map_mode};
+            uint32_t push[4] = {i, l.capacity_strands, map_mode,
+                                map_mode == FF_HAIR_MAP_DEPTH ? hair_res / tile : hair_res};
             hair_.push(cmd, push, sizeof(push));
             vkCmdDispatch(cmd, groups, 1, 1);
         }
@@ -142,21 +161,24 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
         vk::barrier(cmd);  // the opacity layers are counted from the finished nearest depths
     }
     timer.end(cmd);
-    if (draw && mode == FF_HAIR_SHADOWS_DOM) {
+    if (draw && mode == FF_HAIR_SHADOWS_DOM && !getenv("FF_NO_OPACITY")) {
         timer.begin(cmd, "shadow.opacity");
         dispatch_all(FF_HAIR_MAP_OPACITY);
         vk::barrier(cmd);  // surfaces and strands read the layers
         timer.end(cmd);
     }
     timer.begin(cmd, "shadow.composite");
-    if (mode == FF_HAIR_SHADOWS_BINARY) {
-        uint32_t count = res * res * lights;
-        composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}});
-        composite_.push(cmd, count);
-        vkCmdDispatch(cmd, std::min<uint32_t>((count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
-    } else {
+    if (mode != FF_HAIR_SHADOWS_BINARY) {
         VkBufferCopy all{0, 0, mesh_depth.size};
         vkCmdCopyBuffer(cmd, mesh_depth.handle, composite.handle, 1, &all);
+    }
+    if (mode != FF_HAIR_SHADOWS_NONE) {
+        // Binary: the min of both maps. Deep opacity: the layers' running sums.
+        const uint32_t plane = mode == FF_HAIR_SHADOWS_DOM ? hair_res * hair_res : res * res;
+        uint32_t push[4] = {plane * lights, mode, dom_layers, plane};
+        composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}, {&opacity}});
+        composite_.push(cmd, push, sizeof(push));
+        vkCmdDispatch(cmd, std::min<uint32_t>((push[0] + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     }
     vk::barrier(cmd);  // surfaces and strands read the composite
     timer.end(cmd);

@@ -1,7 +1,7 @@
 // Shadow buffers (seed 13.3.3.1), one per light: the hairless depth map (meshes rasterized from the
 // light), the hair depth map (segments drawn as lines by a compute shader), and their per-texel
 // minimum, the composite scene-and-hair buffer that every other pass reads through PCF.
-// The three live in three buffers, light i at texel offset i * res * res.
+// The three live in three buffers, light i at texel offset i * res * res (hair maps: i * hair_res^2).
 #pragma once
 
 #include "render/gpu_scene.h"
@@ -10,8 +10,11 @@ namespace ff {
 
 class ShadowPass {
 public:
-    // dom_layers > 0 also allocates deep opacity maps with that many layers.
-    static Result<ShadowPass> create(vk::Context& ctx, uint32_t res, uint32_t lights, uint32_t dom_layers);
+    // res: the hairless and composite maps; hair_res: the hair maps (must equal res without deep
+    // opacity maps). dom_layers > 0 also allocates deep opacity maps with that many layers.
+    // dom_tile: deep opacity keeps the nearest hair depth per dom_tile x dom_tile hair texels.
+    static Result<ShadowPass> create(vk::Context& ctx, uint32_t res, uint32_t hair_res, uint32_t lights,
+                                     uint32_t dom_layers, uint32_t dom_tile = 1);
 
     // Hairless depth maps; only needed again when the meshes or lights change.
     void record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene);
@@ -24,7 +27,7 @@ public:
 
     vk::Buffer mesh_depth, hair_depth, composite;
     vk::Buffer opacity;  // deep opacity layers: [light][layer][texel] optical depth (fixed point)
-    uint32_t res = 0, lights = 0, dom_layers = 0;
+    uint32_t res = 0, hair_res = 0, lights = 0, dom_layers = 0, dom_tile = 1;
 
 private:
     vk::Context* ctx_ = nullptr;

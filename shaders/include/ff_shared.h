@@ -64,8 +64,14 @@ FF_STRUCT(GpuLight) {
     vec4 axis_y;     // xyz unit; w = scale.y
     vec4 radiance;   // rgb = color * intensity; w unused
     vec4 depth;      // x = near, y = far, z = world size of one shadow texel at z = 1 (spot) or anywhere (dir.),
-                     // w = deep-opacity layer spacing in normalized depth
-    uvec4 shadow;    // x = offset of this light's map in the shadow buffers (texels), y = resolution, z, w unused
+                     // w = first deep-opacity layer's thickness in normalized depth
+    uvec4 shadow;    // x = offset of this light's map in the hairless and composite buffers (texels),
+                     // y = their resolution, z = deep-opacity layer growth ratio (float bits,
+                     // shadow.glsl), w = the hair maps' resolution (light i's at i * w * w texels)
+    vec4 hair_map;   // the hair maps' window of the light's view: hair-map (u, v) = ((u, v) - xy) * z,
+                     // z >= 1; w = a hair texel's size over a hairless-map texel's (shadow.y / shadow.w / z).
+                     // Deep opacity maps zoom onto the hair's bounds; the binary composite shares
+                     // the hairless map's projection (xy = 0, z = w = 1).
 };
 
 FF_STRUCT(GpuCamera) {
@@ -83,7 +89,8 @@ FF_STRUCT(GpuFrame) {
     vec4 background;  // rgba, straight: the image is composited over it
     uvec4 counts;     // x = light count, y = surface path, z = pcf kernel size (odd, texels), w = surface spp (per axis)
     vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels), w unused
-    uvec4 shadow_mode; // x = hair shadows (FF_HAIR_SHADOWS_*), y = deep-opacity layers, z, w unused
+    uvec4 shadow_mode; // x = hair shadows (FF_HAIR_SHADOWS_*), y = deep-opacity layers, z = deep-opacity
+                       // filter kernel (texels per side), w = log2 of the deep-opacity nearest-depth tile (texels per side)
     GpuLight lights[FF_MAX_LIGHTS];
 };
 
@@ -153,9 +160,9 @@ FF_STRUCT(GpuMeshMaterial) {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(GpuLight) == 112);
+static_assert(sizeof(GpuLight) == 128);
 static_assert(sizeof(GpuCamera) == 80);
-static_assert(sizeof(GpuFrame) == 80 + 16 * 5 + 112 * FF_MAX_LIGHTS);
+static_assert(sizeof(GpuFrame) == 80 + 16 * 5 + 128 * FF_MAX_LIGHTS);
 static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuHairMaterial) == 48);
 static_assert(sizeof(GpuFragment) == 16);

@@ -24,7 +24,12 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
         float reach = 0.5 * float(frame.counts.z) + 1.0;
         float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, p, bias, frame.counts.z);
-        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) s *= dom_transmittance(L, i, p, bias, frame.counts.z);
+        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) {
+            // The same bias in the hair maps' texels and the deep-opacity kernel's reach.
+            uint kd = frame.shadow_mode.z;
+            float hair_bias = (frame.bias.z + slope * (0.5 * float(kd) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
+            s *= dom_transmittance(L, i, p, hair_bias, kd);
+        }
         if (s <= 0.0) continue;
         c += s * L.radiance.rgb * kajiya_kay(t, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);
     }

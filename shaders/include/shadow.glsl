@@ -19,8 +19,44 @@ float light_texel_size(GpuLight L, float z) {
     return uint(L.origin.w) == FF_LIGHT_SPOT ? L.depth.z * z : L.depth.z;
 }
 
-// Deep-opacity layer spacing in normalized depth.
+// The same for the hair maps (hair depth, deep opacity), whose window may zoom onto the hair.
+vec4 hair_project(GpuLight L, vec3 p) {
+    vec4 q = light_project(L, p);
+    q.xy = (q.xy - L.hair_map.xy) * L.hair_map.z;
+    return q;
+}
+float hair_texel_size(GpuLight L, float z) { return light_texel_size(L, z) * L.hair_map.w; }
+
+// Deep-opacity layers, counted from a texel's nearest hair depth d0: layer l has thickness s g^l,
+// s = the first layer's thickness (normalized depth) and g >= 1 the growth ratio, so layer l spans
+// [s B_l, s (B_l + g^l)) with B_l = (g^l - 1) / (g - 1) (B_l = l when g = 1). Thin front layers
+// resolve dense hair, where the light dies within a few fibres; growing ones reach the back of it.
 float dom_spacing(GpuLight L) { return max(L.depth.w, 1e-7); }
+float dom_growth(GpuLight L) { return max(uintBitsToFloat(L.shadow.z), 1.0); }
+
+// With deep opacity maps the nearest hair depth d0 is kept per tile of 2^shift x 2^shift hair
+// texels (shift = frame.shadow_mode.w): a coarser map is faster to draw, and layers counted from any
+// depth in front of the hair stay consistent between drawing and lookup. The index of hair texel
+// `t` of light li (res: the layers' resolution, a multiple of the tile).
+uint dom_nearest_index(uint li, uint res, uint shift, uvec2 t) {
+    uint nres = res >> shift;
+    return li * nres * nres + (t.y >> shift) * nres + (t.x >> shift);
+}
+
+// The layer holding depth x (units of s, x >= 0), its start and thickness (units of s); `layers`
+// when x lies beyond the last layer.
+uint dom_layer(float x, float g, uint layers, out float start, out float thick) {
+    // A walk over at most `layers` boundaries: cheaper than log/exp for the few layers used.
+    start = 0.0;
+    thick = 1.0;
+    uint l = 0u;
+    while (l < layers && x >= start + thick) {
+        start += thick;
+        thick *= g;
+        ++l;
+    }
+    return l;
+}
 
 // Unit vector from p toward the light, and whether p is inside the light's cone (always for directional).
 vec3 light_vector(GpuLight L, vec3 p, out bool inside) {
@@ -49,18 +85,18 @@ float pcf_weight(uint i, uint k, float f) {
     return 1.0;
 }
 
-// The (k + 1) x (k + 1) texels a PCF lookup of world point p reads: first texel, weight fractions
-// and the biased depth to compare. False outside the map (unshadowed).
+// The (k + 1) x (k + 1) texels a PCF lookup of a point reads, from its projection q (light_project
+// or hair_project): first texel, weight fractions and the biased depth to compare. False outside
+// the map (unshadowed).
 struct PcfFootprint {
     int fx, fy;
     float ax, ay;
     float d;
 };
 
-bool pcf_footprint(GpuLight L, vec3 p, float bias, uint k, out PcfFootprint f) {
-    vec4 q = light_project(L, p);
+bool pcf_footprint(vec4 q, uint res, float bias, uint k, out PcfFootprint f) {
     if (any(greaterThan(abs(q.xy), vec2(1.0))) || q.z < 0.0) return false;
-    vec2 tc = (q.xy * 0.5 + 0.5) * float(L.shadow.y);
+    vec2 tc = (q.xy * 0.5 + 0.5) * float(res);
     pcf_weights_1d(tc.x, k, f.fx, f.ax);
     pcf_weights_1d(tc.y, k, f.fy, f.ay);
     f.d = q.z - bias;
@@ -70,7 +106,7 @@ bool pcf_footprint(GpuLight L, vec3 p, float bias, uint k, out PcfFootprint f) {
 // Lit fraction of light L at world point p with normalized-depth bias `bias`.
 float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
     PcfFootprint fp;
-    if (!pcf_footprint(L, p, bias, k, fp)) return 1.0;
+    if (!pcf_footprint(light_project(L, p), L.shadow.y, bias, k, fp)) return 1.0;
     uint res = L.shadow.y;
     int fx = fp.fx, fy = fp.fy;
     float ax = fp.ax, ay = fp.ay, d = fp.d;
@@ -89,20 +125,22 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
 
 #ifdef FF_DOM_LOOKUP
 // Deep opacity maps: the transmittance of the hair between light L (index li) and world point p,
-// filtered with the same PCF weights as the depth test. The includer defines
+// filtered over a k x k kernel with the same weights as the depth test (k = 1: bilinear), in the
+// hair maps' window. `bias` is in normalized depth. The includer defines
 // uint hair_nearest_bits(uint index) (the hair depth map) and uint dom_sigma(uint index) (layers).
-// Layer k holds the optical depth of hair in [d0 + k s, d0 + (k + 1) s) from the texel's nearest
-// hair d0 (the last layer also everything beyond); a point at depth d sees the layers before its
-// own and the part of its own layer in front of it (linear within a layer).
+// Layers hold running sums of optical depth (the composite pass turns the per-layer amounts into
+// them; the last layer also holds everything beyond it); a point at depth d sees the layers before
+// its own and the part of its own layer in front of it (linear within a layer).
 float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
     PcfFootprint fp;
-    if (!pcf_footprint(L, p, bias, k, fp)) return 1.0;
-    uint res = L.shadow.y;
+    uint res = L.shadow.w;
+    if (!pcf_footprint(hair_project(L, p), res, bias, k, fp)) return 1.0;
     int fx = fp.fx, fy = fp.fy;
     float ax = fp.ax, ay = fp.ay, d = fp.d;
     uint layers = frame.shadow_mode.y;
-    float spacing = dom_spacing(L);
+    float spacing = dom_spacing(L), growth = dom_growth(L);
     uint plane = res * res;
+    uint base = li * layers * plane;
     float trans = 0.0;
     for (uint j = 0u; j <= k; ++j) {
         int ty = clamp(fy + int(j), 0, int(res) - 1);
@@ -110,14 +148,18 @@ float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
         for (uint i = 0u; i <= k; ++i) {
             int tx = clamp(fx + int(i), 0, int(res) - 1);
             uint texel = uint(ty) * res + uint(tx);
-            float d0 = uintBitsToFloat(hair_nearest_bits(L.shadow.x + texel));
+            float d0 = uintBitsToFloat(hair_nearest_bits(dom_nearest_index(li, res, frame.shadow_mode.w, uvec2(tx, ty))));
             float t = 1.0;
             if (d > d0) {
-                float x = (d - d0) / spacing;
-                float sigma = 0.0;
-                for (uint l = 0u; l < layers; ++l) {
-                    float f = l + 1u == layers && x > float(layers) ? 1.0 : clamp(x - float(l), 0.0, 1.0);
-                    sigma += f * float(dom_sigma((li * layers + l) * plane + texel));
+                float start, thick;
+                uint l = dom_layer((d - d0) / spacing, growth, layers, start, thick);
+                float sigma;
+                if (l >= layers) {
+                    sigma = float(dom_sigma(base + (layers - 1u) * plane + texel));
+                } else {
+                    float before = l > 0u ? float(dom_sigma(base + (l - 1u) * plane + texel)) : 0.0;
+                    float upto = float(dom_sigma(base + l * plane + texel));
+                    sigma = before + clamp(((d - d0) / spacing - start) / thick, 0.0, 1.0) * (upto - before);
                 }
                 t = exp(-sigma / FF_DOM_SCALE);
             }

@@ -31,7 +31,15 @@ struct DomScene {
         b.mesh(plane);
         mat = b.material(glm::vec3(0.0f));
     }
+    // World size of a texel of the hairless (and binary composite) map.
     float texel(uint32_t res) const { return make_light(scene.lights[0], b.g.bounds, res, 0).depth.z; }
+    // World size of a texel of the deep opacity maps, whose window zooms onto the strands' bounds.
+    float hair_texel(const RenderSettings& s) const {
+        Bounds hair;
+        for (const glm::vec3& p : b.g.strands.points) hair.grow(p);
+        const gpu::GpuLight L = make_frame(scene, b.g.bounds, hair, s, 0).lights[0];
+        return L.depth.z * L.hair_map.w;
+    }
 };
 
 RenderSettings dom_settings(uint32_t res) {
@@ -39,6 +47,9 @@ RenderSettings dom_settings(uint32_t res) {
     r.shadow_res = res;
     r.hair_shadow_mode = HairShadowMode::dom;
     r.dom_spacing = 1.0f;  // layers of one world unit: the ground is many layers behind the hair
+    // Opacity maps as fine as the hairless map (before their zoom onto the hair): the filtered
+    // shadows span several pixels, so pixel sums measure them.
+    r.dom_res = res;
     return r;
 }
 
@@ -56,21 +67,22 @@ double darkening(const FrameImage& lit, const FrameImage& img, int skip0, int sk
     return sum;
 }
 
-// A straight strand w shadow texels wide casts a shadow of its own area (width / cos(45) x the
-// image width), within 5%, for w from 0.1 to 2; the binary composite buffer makes a thin strand
-// cast at least a whole texel.
+// A straight strand w deep-opacity texels wide casts a shadow of its own area (width / cos(45) x
+// the image width), within 5%, for w from 0.1 to 2; the binary composite buffer makes a thin strand
+// cast at least a whole texel of its own map.
 class DomThinShadow : public GpuTest, public ::testing::WithParamInterface<float> {};
 
 TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
     const float w_texels = GetParam();
-    // Eight pixels per world unit and a coarse map on a large ground (texels of about 0.65 units on
-    // the ground): the filtered shadow must span many pixels for the pixel sum to measure its area.
+    // Eight pixels per world unit and coarse maps on a large ground (binary texels of about 0.65
+    // units on the ground, deep-opacity ones of about 0.2): the filtered shadow must span many
+    // pixels for the pixel sum to measure its area.
     const uint32_t W = 128, H = 96, res = 128;
     const float unit = 0.125f;
     DomScene d(W, H, unit, 40.0f);
     const float zs = -3.0f, h = 4.0f, half = 0.5f * float(W) * unit + 2.0f;
     d.b.strand(line({-half, h, zs}, {half, h, zs}, 16), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
-    const float thickness = w_texels * d.texel(res);  // the bounds do not depend on the thickness
+    const float thickness = w_texels * d.hair_texel(dom_settings(res));  // the bounds do not depend on the thickness
     for (auto& t : d.b.g.strands.thickness) t = thickness;
 
     RenderSettings none = dom_settings(res);
@@ -111,9 +123,10 @@ TEST_F(DomLayers, TransmittanceIsProductAndMonotonic) {
     for (int n = 1; n <= 4; ++n) {
         DomScene d(W, H);
         // Strands stacked toward the light, each 4 texels wide (fully covering the texels under
-        // its centre line), 3 world units apart along the light.
+        // its centre line) and at least 4 world units (its shadow spans several rows), 3 world
+        // units apart along the light.
         d.b.strand(line({-70, h, zs}, {70, h, zs}, 14), 0.01f, glm::vec3(0.5f), 1.0f - a, d.mat);
-        const float thickness = 4.0f * d.texel(res);
+        const float thickness = std::max(4.0f * d.hair_texel(dom_settings(res)), 4.0f);
         d.b.g = {};
         d.b.mesh([&] {
             Mesh p = make_plane({float(W) + 40.0f, float(H) + 40.0f});

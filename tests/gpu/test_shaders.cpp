@@ -685,6 +685,8 @@ gpu::GpuLight unit_light(uint32_t res) {
     L.axis_y = glm::vec4(0.0f, 1.0f, 0.0f, 1.0f);
     L.depth = glm::vec4(0.0f, 1.0f, 2.0f / float(res), 0.0f);
     L.shadow = glm::uvec4(res * res, res, 0, 0);
+    L.hair_map = glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
+    L.shadow.w = res;
     return L;
 }
 
