@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
 
 #include "ff_shared.h"
 
@@ -161,7 +160,7 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
         vk::barrier(cmd);  // the opacity layers are counted from the finished nearest depths
     }
     timer.end(cmd);
-    if (draw && mode == FF_HAIR_SHADOWS_DOM && !getenv("FF_NO_OPACITY")) {
+    if (draw && mode == FF_HAIR_SHADOWS_DOM) {
         timer.begin(cmd, "shadow.opacity");
         dispatch_all(FF_HAIR_MAP_OPACITY);
         vk::barrier(cmd);  // surfaces and strands read the layers
