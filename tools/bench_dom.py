@@ -3,6 +3,7 @@
 deep opacity maps, on the dense head and the grass under a low sun (the scenes of bench_methods.py).
 
     /usr/bin/python3 tools/bench_dom.py [--build build] [--out bench_out/dom] [--scale 0.5] [--ref-dir DIR]
+                                        [--scenes head,grass]
 
 The reference is bench_methods.py's (raytrace, --ref-spp, cached under its OUT/ref); pass --ref-dir to
 reuse one, else it is rendered here. Writes OUT/dom.csv: GPU ms (medians of frames 2..N), FLIP, RMSE.
@@ -24,13 +25,19 @@ def main():
     ap.add_argument("--frames", type=int, default=3)
     ap.add_argument("--ref-dir", default="bench_out/ref")
     ap.add_argument("--ref-spp", type=int, default=256)
+    ap.add_argument("--scenes", default="head,grass", help="comma-separated: head, grass")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     r = bm.Renderer(a.build, os.path.join(a.out, "work"), a.frames, snapshot=os.path.join(a.out, "snapshot"))
     metric = bm.FlipMetric()
     rows = []
-    for name, scene in (("head", bm.head_scene(a.scale)), ("grass", bm.grass_scene(a.scale))):
-        cached = sorted(glob.glob(os.path.join(a.ref_dir, f"{name}_spp{a.ref_spp}_*.exr")))
+    scenes = {"head": bm.head_scene, "grass": bm.grass_scene}
+    for name in a.scenes.split(","):
+        if name not in scenes:
+            raise SystemExit(f"bench_dom: unknown scene '{name}' (head, grass)")
+        scene = scenes[name](a.scale)
+        cached = sorted(glob.glob(os.path.join(a.ref_dir, f"{name}_spp{a.ref_spp}_*.exr")), key=os.path.getmtime)
+        cached = [c for c in cached if bm.read_exr(c)["A"].shape == (scene["camera"]["height"], scene["camera"]["width"])]
         if cached:
             ref = bm.read_exr(cached[-1])
         else:

@@ -183,6 +183,49 @@ def fox_scene(scale, data_dir):
     }
 
 
+def curtain_scene(scale, folder):
+    """Mitsuba's scene (tools/mitsuba_check.py): a curtain of 400 wavy strands under one directional
+    light, no ambient, no meshes, so that Mitsuba 3 renders exactly the same lighting."""
+    import mitsuba_check as mc
+    os.makedirs(folder, exist_ok=True)
+    hair = os.path.abspath(os.path.join(folder, "curtain.hair"))
+    mc.write_hair(hair, mc.curtain())
+    s = mc.engine_scene(hair, round(FULL_W * scale), round(FULL_H * scale))
+    s["background"] = BACKGROUND + [0]
+    return s
+
+
+def mitsuba_rows(scene, ref, out, flip_metric, spps=(1, 4, 16, 64)):
+    """Mitsuba 3 (LLVM, same cores) on the curtain at several sample counts, run in build/venv
+    (tools/setup_bench.sh); [] with a message when it is not installed."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    py = os.path.join(here, "..", "build", "venv", "bin", "python")
+    if not os.access(py, os.X_OK) or subprocess.run([py, "-c", "import mitsuba"], capture_output=True).returncode:
+        print("bench_methods: no Mitsuba 3 (run tools/setup_bench.sh): the curtain has no Mitsuba points",
+              file=sys.stderr)
+        return []
+    folder = os.path.join(out, "mitsuba_series")
+    cam = scene["camera"]
+    p = subprocess.run([py, os.path.join(here, "mitsuba_check.py"), "--series", ",".join(map(str, spps)),
+                        "--width", str(cam["width"]), "--height", str(cam["height"]), "--out", folder],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        print(f"bench_methods: Mitsuba failed: {p.stderr.strip()[-1500:]}", file=sys.stderr)
+        return []
+    with open(os.path.join(folder, "series.json")) as f:
+        series = json.load(f)
+    rows = []
+    for n in spps:
+        rgba = np.load(os.path.join(folder, f"mitsuba_{n}.npy"))
+        img = {c: rgba[..., i] for i, c in enumerate("RGBA")}
+        secs = series[str(n)]
+        stats = {"gpu_ms": secs * 1000, "wall_ms": secs * 1000, "peak_mem_MiB": float("nan"), "width": cam["width"],
+                 "height": cam["height"], "note": "Mitsuba 3 llvm_ad_rgb, render call after a warm-up (CPU)"}
+        rows.append(row_for("curtain", "mitsuba", f"spp={n}", stats, errors(ref, img, flip_metric)))
+        print(f"  curtain mitsuba spp={n}: {secs:.2f} s  flip {rows[-1]['flip']:.4f}", file=sys.stderr, flush=True)
+    return rows
+
+
 def smoke_scene():
     """A tiny head (64 x 48, 600 strands x 8 segments) for the test suite."""
     s = head_scene(1.0, count=600, segments=8)
@@ -205,6 +248,9 @@ def main_configs(rt_spps=(1, 4, 16, 64)):
     c += [("unsorted", "", ["--method", "unsorted"]), ("zbuffer", "", ["--method", "zbuffer"]),
           ("wboit", "", ["--method", "wboit"])]
     c += [("raytrace", f"spp={n}", ["--method", "raytrace", "--spp", str(n)]) for n in rt_spps]
+    c += [("blend-dom", "dom-res=1024 (default)", ["--hair-shadows", "dom"])]
+    c += [("blend-dom", f"dom-res={r}", ["--hair-shadows", "dom", "--dom-res", str(r)]) for r in (512, 2048)]
+    c += [("blend-dom", "layers=8", ["--hair-shadows", "dom", "--dom-layers", "8"])]
     c += [("blend-shadows", "hair shadows off", ["--hair-shadows", "off"])]
     c += [("blend-shadows", f"pcf={k}", ["--pcf", str(k)]) for k in (1, 5, 7)]
     c += [("blend-shadows", f"res={r}", ["--shadow-res", str(r)]) for r in (512, 1024, 4096)]
@@ -213,7 +259,8 @@ def main_configs(rt_spps=(1, 4, 16, 64)):
 
 def sweep_configs():
     """The methods the sweeps compare (each at its default setting)."""
-    return [("blend", ["--method", "blend"]), ("k-buffer K=4", ["--max-per-pixel", "4"]),
+    return [("blend", ["--method", "blend"]), ("blend dom", ["--method", "blend", "--hair-shadows", "dom"]),
+            ("k-buffer K=4", ["--max-per-pixel", "4"]),
             ("unsorted", ["--method", "unsorted"]), ("zbuffer", ["--method", "zbuffer"]),
             ("wboit", ["--method", "wboit"]), ("raytrace 4spp", ["--method", "raytrace", "--spp", "4"])]
 
@@ -486,8 +533,10 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric):
         for method, args in methods:
             if "raytrace" in method:
                 continue
-            stats, img = renderer.render(base, args + ["--shadow-res", str(res)], f"sw_res{res}_{method}".replace(" ", "_"),
-                                         frames=1)
+            # Deep opacity maps keep their default ratio to the hairless map (1024 : 2048).
+            extra = ["--dom-res", str(res // 2)] if "dom" in args else []
+            stats, img = renderer.render(base, args + ["--shadow-res", str(res)] + extra,
+                                         f"sw_res{res}_{method}".replace(" ", "_"), frames=1)
             e = errors(ref, img, flip_metric)
             rows.append({"sweep": "shadow_res", "value": res, "method": method, **e,
                          "pixel_overflow": stats.get("pixel_overflow", 0)})
@@ -577,7 +626,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="320x180 (--scale 0.25) and a 64-spp reference")
     ap.add_argument("--ref-spp", type=int, default=256, help="reference samples per pixel (default 256)")
     ap.add_argument("--frames", type=int, default=3, help="frames per timed run (medians of frames 2..N)")
-    ap.add_argument("--scenes", default="wisps,head,grass,fox", help="comma-separated subset of scenes")
+    ap.add_argument("--scenes", default="wisps,head,grass,fox,curtain", help="comma-separated subset of scenes")
     ap.add_argument("--sweeps", action="store_true", help="also run the stability sweeps")
     ap.add_argument("--flicker", action="store_true", help="also run the temporal-stability sequence")
     ap.add_argument("--sweep-scale", type=float, default=0.25, help="image size of sweeps and flicker (default 0.25)")
@@ -612,6 +661,8 @@ def main():
                 scenes.append((name, head_scene(a.scale)))
             elif name == "grass":
                 scenes.append((name, grass_scene(a.scale)))
+            elif name == "curtain":
+                scenes.append((name, curtain_scene(a.scale, os.path.join(a.out, "curtain"))))
             elif name == "fox":
                 dd = data_dir_default()
                 if os.path.exists(os.path.join(dd, "Fox.glb")):
@@ -621,6 +672,11 @@ def main():
             else:
                 raise SystemExit(f"bench_methods: unknown scene {name!r}")
         rows = run_bench(renderer, scenes, main_configs(), a.ref_spp, a.out, flip_metric)
+        if "curtain" in wanted:
+            curtain = dict(scenes)["curtain"]
+            ref, _ = reference(renderer, curtain, "curtain", a.ref_spp, os.path.join(a.out, "ref"))
+            rows += mitsuba_rows(curtain, ref, a.out, flip_metric)
+            write_csv(os.path.join(a.out, "results.csv"), rows, COLUMNS)
         plots.chart(rows, os.path.join(a.out, "chart.png"))
         print(f"bench: {time.time() - t_start:.0f} s", file=sys.stderr)
     if a.sweeps:

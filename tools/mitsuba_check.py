@@ -157,9 +157,25 @@ def main():
     ap.add_argument("--strands", type=int, default=400, help="strands in the curtain (default 400)")
     ap.add_argument("--width", type=int, default=320)
     ap.add_argument("--height", type=int, default=180)
+    ap.add_argument("--series", help="comma-separated spp: only render Mitsuba at each (after a warm-up) into "
+                                     "OUT/mitsuba_<spp>.npy, times in OUT/series.json (tools/bench_methods.py)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     strands = curtain(n=a.strands)
+    if a.series:
+        curves_path = os.path.abspath(os.path.join(a.out, "curtain.curves.txt"))
+        write_curves(curves_path, strands)
+        cam = engine_scene("", a.width, a.height)["camera"]
+        render_mitsuba(curves_path, strands, cam, 1)  # warm-up: the JIT compiles the kernels
+        times = {}
+        for n in (int(v) for v in a.series.split(",")):
+            img, secs = render_mitsuba(curves_path, strands, cam, n)
+            np.save(os.path.join(a.out, f"mitsuba_{n}.npy"), img.astype(np.float32))
+            times[str(n)] = secs
+            print(f"mitsuba {n} spp: {secs:.2f} s", flush=True)
+        with open(os.path.join(a.out, "series.json"), "w") as f:
+            json.dump(times, f)
+        return 0
     hair_path = os.path.abspath(os.path.join(a.out, "curtain.hair"))
     curves_path = os.path.abspath(os.path.join(a.out, "curtain.curves.txt"))
     write_hair(hair_path, strands)

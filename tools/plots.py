@@ -12,7 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 STYLE = {
     "blend": ("tab:blue", "o"), "k-buffer": ("tab:cyan", "s"), "unsorted": ("tab:orange", "v"),
     "zbuffer": ("tab:red", "x"), "wboit": ("tab:purple", "D"), "raytrace": ("tab:green", "^"),
-    "blend-shadows": ("tab:gray", "P"), "reference": ("black", "*"),
+    "blend-shadows": ("tab:gray", "P"), "blend-dom": ("tab:brown", "h"), "blend dom": ("tab:brown", "h"),
+    "mitsuba": ("tab:olive", "*"), "reference": ("black", "*"),
 }
 
 
@@ -36,7 +37,8 @@ def pareto(points):
 
 def _short(row):
     s = row["setting"].replace(" (default)", "")
-    return s.replace("hair shadows off", "no hair shadow").replace("spp=", "").replace("res=", "")
+    return (s.replace("hair shadows off", "no hair shadow").replace("spp=", "").replace("dom-res=", "")
+            .replace("res=", ""))
 
 
 def chart(rows, path):
