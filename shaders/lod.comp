@@ -120,7 +120,7 @@ void main() {
         // segments first, then empty slots (width scale 0) that the strand pass skips.
         // One streaming pass over the points, each projected once: point i is dropped when it lies
         // within lod_px / 2 of the line from the last kept point to point i + 1 (at most 8 in a row,
-        // which also bounds the accumulated deviation). A kept point completes the segment before
+        // which also bounds the accumulated deviation) and that line is short. A kept point completes the segment before
         // the previous one, which is written then, now that its next point is known.
         float tol = 0.5 * pc.lod_px;
         uint n = 0u;
@@ -134,7 +134,9 @@ void main() {
             vec2 pn = pi;
             if (!keep) {
                 pn = view_project(points[i + 1u].xyz).xy;
-                keep = segment_distance(pi, pk, pn) > tol;
+                // Merged segments stay short (FF_LOD_MAX_SEGMENT_PX): the strand pass gives each
+                // segment one thread, and a few long ones among short ones leave its lanes idle.
+                keep = segment_distance(pi, pk, pn) > tol || distance(pk, pn) > FF_LOD_MAX_SEGMENT_PX;
             }
             if (keep) {
                 if (pending) {

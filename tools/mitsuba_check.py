@@ -88,15 +88,21 @@ def render_mitsuba(curves_path, strands, cam, spp):
 
     The BSDF needs the strand's tangent, which Mitsuba's curve intersection leaves out of the
     default surface interaction (dp_du is zero; the shading frame is built from the normal alone): it
-    is looked up per segment, by the hit's primitive index (one primitive per segment, in file order).
+    is looked up per segment, by the hit's primitive index (one primitive per segment, in file order),
+    and interpolated between the segment's end tangents by the hit's curve parameter, as the engine does.
     """
     import drjit as dr
     import mitsuba as mi
     mi.set_variant("llvm_ad_rgb")
     light = [c * 1.0 for c in LIGHT_L]
+    # The engine's tangents (shaders/include/strand_geometry.glsl): at each point the mean of its two
+    # segments' directions (one at a root or tip), interpolated along the segment.
     seg = np.diff(strands, axis=1)
     seg /= np.linalg.norm(seg, axis=-1, keepdims=True)
-    tangents = mi.Float(seg.reshape(-1).astype(np.float32))
+    pt = np.concatenate([seg[:, :1], seg[:, :-1] + seg[:, 1:], seg[:, -1:]], axis=1)
+    pt /= np.linalg.norm(pt, axis=-1, keepdims=True)
+    tangents0 = mi.Float(pt[:, :-1].reshape(-1).astype(np.float32))
+    tangents1 = mi.Float(pt[:, 1:].reshape(-1).astype(np.float32))
 
     class KajiyaKay(mi.BSDF):
         """Eq. 13.3 without the shadow term (the integrator's shadow rays supply S_i), shift 0."""
@@ -110,7 +116,9 @@ def render_mitsuba(curves_path, strands, cam, spp):
             return mi.BSDFSample3f(), mi.Color3f(0.0)
 
         def eval(self, ctx, si, wo, active=True):
-            t = dr.gather(mi.Vector3f, tangents, si.prim_index, active)
+            t0 = dr.gather(mi.Vector3f, tangents0, si.prim_index, active)
+            t1 = dr.gather(mi.Vector3f, tangents1, si.prim_index, active)
+            t = dr.normalize(dr.lerp(t0, t1, si.uv.x))
             l = si.to_world(wo)
             e = si.to_world(si.wi)
             ct = dr.clip(dr.dot(t, l), -1, 1)

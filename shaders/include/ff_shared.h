@@ -32,6 +32,9 @@ using uint = uint32_t;
 #define FF_HAIR_SHADOWS_NONE 0u
 #define FF_HAIR_SHADOWS_BINARY 1u
 #define FF_HAIR_SHADOWS_DOM 2u
+// Level of detail: polyline simplification merges segments only up to this length in the view's
+// pixels (texels), so that merged segments stay cheap to draw.
+#define FF_LOD_MAX_SEGMENT_PX 8.0
 #define FF_DOM_MAX_LAYERS 16
 #define FF_DOM_SCALE 4096.0  // fixed-point scale of stored optical depth
 // What the hair pass of the shadow buffers writes.
