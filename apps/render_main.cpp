@@ -38,7 +38,7 @@ static const char* usage =
     "                           the hair, so their texels are finer than the --shadow-res map's)\n"
     "  --dom-spacing S          first layer's thickness, world units (default: one deep-opacity texel)\n"
     "  --dom-growth G           each layer G times the one before (default: the layers span the hair)\n"
-    "  --dom-tile T             nearest hair depth kept per T x T texels: 1, 2 (default), 4, 8, 16\n"
+    "  --dom-tile T             nearest hair depth kept per T x T texels: 1 (default), 2, 4, 8, 16\n"
     "  --dom-pcf K              deep opacity filter, texels per side (default 1: bilinear)\n"
     "  --shadow-cache on|off    keep shadow buffers between frames (default on; off remakes them every\n"
     "                           frame, as moving hair needs: what --frames timings then include)\n"

@@ -40,7 +40,7 @@ struct RenderSettings {
     HairShadowMode hair_shadow_mode = HairShadowMode::binary;  // the seed method (README "Hair shadows")
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
     uint32_t dom_res = 1024;         // deep opacity maps' resolution (their window zooms onto the hair)
-    uint32_t dom_tile = 2;           // deep opacity: nearest hair depth kept per tile x tile texels
+    uint32_t dom_tile = 1;           // deep opacity: nearest hair depth kept per tile x tile texels
     uint32_t dom_pcf = 1;            // deep-opacity filter kernel, texels per side (1 = bilinear)
     float dom_growth = 0.0f;         // layer growth ratio; 0 = span the hair's depth
     float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
