@@ -43,7 +43,7 @@ struct RenderSettings {
     uint32_t dom_tile = 1;           // deep opacity: nearest hair depth kept per tile x tile texels
     uint32_t dom_pcf = 1;            // deep-opacity filter kernel, texels per side (1 = bilinear)
     float dom_growth = 0.0f;         // layer growth ratio; 0 = span the hair's depth
-    float dom_spacing = 0.0f;        // layer spacing, world units; 0 = the hair's bounding-box diagonal / (2 layers)
+    float dom_spacing = 0.0f;        // first layer's thickness, world units; 0 = one deep-opacity texel
     bool hair = true;                // draw the strands at all
     // Shadow buffers do not depend on the camera: by default they are made on a renderer's first frame
     // and kept. Off: remade every frame, as moving hair or lights need (and as the bench times them).
