@@ -47,6 +47,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
         return fail("lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
                     std::to_string(FF_MAX_LIGHTS) + " are supported");
     if (settings.pcf < 1 || settings.pcf > 15) return fail("pcf: kernel size must be in 1..15");
+    if (settings.dom_pcf < 1 || settings.dom_pcf > 15) return fail("dom-pcf: kernel size must be in 1..15");
     if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
     if (settings.dom_layers < 1 || settings.dom_layers > FF_DOM_MAX_LAYERS)
         return fail("dom-layers: must be in 1.." + std::to_string(FF_DOM_MAX_LAYERS));
