@@ -140,6 +140,15 @@ int main(int argc, char** argv) {
             const char* v = value();
             return parse_uint(v, dst);
         };
+        // The next argument as a finite float in [lo, hi]; false (dst untouched) otherwise.
+        auto float_opt = [&](float& dst, float lo, float hi) {
+            const char* v = value();
+            char* end = nullptr;
+            float f = v ? std::strtof(v, &end) : 0.0f;
+            if (!v || *end || !std::isfinite(f) || !(f >= lo) || !(f <= hi)) return false;
+            dst = f;
+            return true;
+        };
         if (a == "-h" || a == "--help") {
             std::fputs(usage, stdout);
             return 0;
@@ -192,11 +201,8 @@ int main(int argc, char** argv) {
         } else if (a == "--dom-layers") {
             if (!uint_opt(settings.dom_layers)) return bad("--dom-layers: expects a positive integer");
         } else if (a == "--dom-spacing") {
-            const char* v = value();
-            char* end = nullptr;
-            float f = v ? std::strtof(v, &end) : 0.0f;
-            if (!v || *end || !(f > 0.0f) || !std::isfinite(f)) return bad("--dom-spacing: expects a positive number (world units)");
-            settings.dom_spacing = f;
+            if (!float_opt(settings.dom_spacing, 1e-30f, 1e30f))
+                return bad("--dom-spacing: expects a positive number (world units)");
         } else if (a == "--dom-res") {
             if (!uint_opt(settings.dom_res)) return bad("--dom-res: expects a positive integer");
         } else if (a == "--dom-tile") {
@@ -204,11 +210,7 @@ int main(int argc, char** argv) {
         } else if (a == "--dom-pcf") {
             if (!uint_opt(settings.dom_pcf)) return bad("--dom-pcf: expects a positive integer");
         } else if (a == "--dom-growth") {
-            const char* v = value();
-            char* end = nullptr;
-            float f = v ? std::strtof(v, &end) : 0.0f;
-            if (!v || *end || !(f >= 1.0f) || !std::isfinite(f)) return bad("--dom-growth: expects a number >= 1");
-            settings.dom_growth = f;
+            if (!float_opt(settings.dom_growth, 1.0f, 1e30f)) return bad("--dom-growth: expects a number >= 1");
         } else if (a == "--shadow-cache") {
             const char* v = value();
             std::string m = v ? v : "";
@@ -220,11 +222,7 @@ int main(int argc, char** argv) {
             if (m != "on" && m != "off") return bad("--lod: expects on or off, got '" + m + "'");
             settings.lod = m == "on";
         } else if (a == "--lod-px") {
-            const char* v = value();
-            char* end = nullptr;
-            float f = v ? std::strtof(v, &end) : 0.0f;
-            if (!v || *end || !(f > 0.0f) || !(f <= 64.0f)) return bad("--lod-px: expects a number in (0, 64]");
-            settings.lod_px = f;
+            if (!float_opt(settings.lod_px, 1e-30f, 64.0f)) return bad("--lod-px: expects a number in (0, 64]");
         } else if (a == "--no-hair") {
             settings.hair = false;
         } else if (a == "--frames") {
