@@ -15,14 +15,12 @@ layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment s
 layout(set = 0, binding = 4, std430) readonly buffer StrandMat { uint strand_material[]; };
 layout(set = 0, binding = 5, std430) readonly buffer Materials { GpuHairMaterial materials[]; };
 layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
-layout(set = 0, binding = 7, std430) readonly buffer HairDepth { uint hair_depth[]; };
-layout(set = 0, binding = 8, std430) readonly buffer Opacity { uint dom[]; };
-layout(set = 0, binding = 9, std430) writeonly buffer Intensity { vec4 intensity[]; };
+layout(set = 0, binding = 7, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = 8, std430) writeonly buffer Intensity { vec4 intensity[]; };
 layout(push_constant) uniform Push { uint segment_count; } pc;
 
 float shadow_texel(uint i) { return shadow_map[i]; }
-uint hair_nearest_bits(uint i) { return hair_depth[i]; }
-uint dom_sigma(uint i) { return dom[i]; }
+uint dom_word(uint i) { return dom[i]; }
 #define FF_DOM_LOOKUP
 #include "hair_shading.glsl"
 #include "strand_geometry.glsl"

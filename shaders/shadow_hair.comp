@@ -45,7 +45,7 @@ void deposit(GpuLight L, uint res, ivec2 t, float d, float coverage) {
     float start, thick;
     uint k = min(dom_layer(max(d - d0, 0.0) / dom_spacing(L), dom_growth(L), layers, start, thick), layers - 1u);
     float sigma = -log(1.0 - min(coverage, 0.999));
-    atomicAdd(dom[(pc.light * layers + k) * res * res + texel], uint(sigma * FF_DOM_SCALE + 0.5));
+    atomicAdd(dom[(pc.light * res * res + texel) * FF_DOM_RECORD(layers) + 1u + k], uint(sigma * FF_DOM_SCALE + 0.5));
 }
 
 // The walk's current texel: its line length so far is deposited when the walk leaves it, so the

@@ -17,19 +17,17 @@ layout(set = 0, binding = 5, std430) readonly buffer Prims { uint bvh_prims[]; }
 layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
 layout(set = 0, binding = 7, std430) writeonly buffer OutColor { vec4 out_color[]; };
 layout(set = 0, binding = 8, std430) writeonly buffer OutDepth { float out_depth[]; };
-layout(set = 0, binding = 9, std430) readonly buffer HairDepth { uint hair_depth[]; };
-layout(set = 0, binding = 10, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = 9, std430) readonly buffer Opacity { uint dom[]; };
 
 float shadow_texel(uint i) { return shadow_map[i]; }
-uint hair_nearest_bits(uint i) { return hair_depth[i]; }
-uint dom_sigma(uint i) { return dom[i]; }
+uint dom_word(uint i) { return dom[i]; }
 #define FF_DOM_LOOKUP
 #include "shadow.glsl"
 #include "bvh.glsl"
 
 #ifdef FF_RAYQUERY
 #extension GL_EXT_ray_query : require
-layout(set = 0, binding = 11) uniform accelerationStructureEXT tlas;
+layout(set = 0, binding = 10) uniform accelerationStructureEXT tlas;
 
 Hit trace(vec3 o, vec3 d) {
     rayQueryEXT q;

@@ -44,7 +44,7 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
     p.composite = std::move(comp);
     // Deep opacity maps: without them a minimal placeholder keeps the bindings valid.
     p.dom_layers = dom_layers;
-    uint64_t dom_bytes = dom_layers ? hair_bytes * dom_layers : 16;
+    uint64_t dom_bytes = dom_layers ? hair_bytes * FF_DOM_RECORD(dom_layers) : 16;
     if (dom_bytes > range)
         return fail("dom-layers: " + std::to_string(dom_layers) + " deep-opacity layers for " + std::to_string(lights) +
                     " light(s) at " + std::to_string(hair_res) + "^2 need " + std::to_string(dom_bytes >> 20) +
@@ -68,7 +68,7 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            4 * sizeof(uint32_t)));
+                                            6 * sizeof(uint32_t)));
     p.mesh_ = std::move(mesh_pipe);
     p.hair_ = std::move(hair_pipe);
     p.composite_ = std::move(comp_pipe);
@@ -174,7 +174,8 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
     if (mode != FF_HAIR_SHADOWS_NONE) {
         // Binary: the min of both maps. Deep opacity: the layers' running sums.
         const uint32_t plane = mode == FF_HAIR_SHADOWS_DOM ? hair_res * hair_res : res * res;
-        uint32_t push[4] = {plane * lights, mode, dom_layers, plane};
+        uint32_t push[6] = {plane * lights, mode, dom_layers, plane, mode == FF_HAIR_SHADOWS_DOM ? hair_res : res,
+                            uint32_t(std::countr_zero(dom_tile))};
         composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}, {&opacity}});
         composite_.push(cmd, push, sizeof(push));
         vkCmdDispatch(cmd, std::min<uint32_t>((push[0] + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);

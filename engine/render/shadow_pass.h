@@ -26,7 +26,7 @@ public:
                      const std::vector<const DrawList*>& lists, uint32_t mode);
 
     vk::Buffer mesh_depth, hair_depth, composite;
-    vk::Buffer opacity;  // deep opacity layers: [light][layer][texel] optical depth (fixed point)
+    vk::Buffer opacity;  // deep opacity maps: [light][texel] records (ff_shared.h FF_DOM_RECORD)
     uint32_t res = 0, hair_res = 0, lights = 0, dom_layers = 0, dom_tile = 1;
 
 private:

@@ -30,7 +30,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
     types.resize(1);
-    for (int i = 1; i <= 9; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(shade, vk::Pipeline::compute(ctx, "hair_shade.comp", types, sizeof(uint32_t)));
     p.shade_ = std::move(shade);
     return p;
@@ -51,8 +51,7 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
     shade_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list.segments}, {&scene.strand_material},
-                      {&scene.hair_materials}, {&shadow.composite}, {&shadow.hair_depth}, {&shadow.opacity},
-                      {&intensity}});
+                      {&scene.hair_materials}, {&shadow.composite}, {&shadow.opacity}, {&intensity}});
     shade_.push(cmd, scene.segment_count);
     vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities

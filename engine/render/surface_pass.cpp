@@ -8,7 +8,7 @@ Result<SurfacePass> SurfacePass::create(vk::Context& ctx, bool ray_query) {
     SurfacePass p;
     p.ray_query = ray_query;
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 10; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (int i = 1; i <= 9; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     if (ray_query) types.push_back(VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, ray_query ? "surface_rq.comp" : "surface_bvh.comp", types));
     p.pipeline_ = std::move(pipe);
@@ -22,12 +22,11 @@ void SurfacePass::record(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer
     if (ray_query) {
         FF_CHECK(scene.has_tlas);
         pipeline_.bind(cmd, {{&frame}, {&scene.tri_pos}, {&scene.tri_nrm}, {&scene.mesh_materials}, {&scene.bvh_nodes},
-                             {&scene.bvh_prims}, {&shadow.composite}, {&color}, {&depth}, {&shadow.hair_depth},
-                             {&shadow.opacity}, {nullptr, scene.tlas.handle}});
+                             {&scene.bvh_prims}, {&shadow.composite}, {&color}, {&depth}, {&shadow.opacity},
+                             {nullptr, scene.tlas.handle}});
     } else {
         pipeline_.bind(cmd, {{&frame}, {&scene.tri_pos}, {&scene.tri_nrm}, {&scene.mesh_materials}, {&scene.bvh_nodes},
-                             {&scene.bvh_prims}, {&shadow.composite}, {&color}, {&depth}, {&shadow.hair_depth},
-                             {&shadow.opacity}});
+                             {&scene.bvh_prims}, {&shadow.composite}, {&color}, {&depth}, {&shadow.opacity}});
     }
     vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
     vk::barrier(cmd);  // strands depth-test against, and the resolve blends over, this layer

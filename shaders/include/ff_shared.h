@@ -37,6 +37,11 @@ using uint = uint32_t;
 #define FF_LOD_MAX_SEGMENT_PX 8.0
 #define FF_DOM_MAX_LAYERS 16
 #define FF_DOM_SCALE 4096.0  // fixed-point scale of stored optical depth
+// Deep opacity maps: per light and texel one record of (layers + 1) uints: the nearest hair depth
+// (float bits, copied in by the composite pass), then the layers (optical depth, per layer while
+// they are drawn, running sums after the composite pass). One record per texel keeps a lookup's reads
+// in one or two cache lines.
+#define FF_DOM_RECORD(layers) ((layers) + 1u)
 // What the hair pass of the shadow buffers writes.
 #define FF_HAIR_MAP_DEPTH 0u
 #define FF_HAIR_MAP_OPACITY 1u

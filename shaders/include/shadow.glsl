@@ -126,40 +126,38 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
 #ifdef FF_DOM_LOOKUP
 // Deep opacity maps: the transmittance of the hair between light L (index li) and world point p,
 // filtered over a k x k kernel with the same weights as the depth test (k = 1: bilinear), in the
-// hair maps' window. `bias` is in normalized depth. The includer defines
-// uint hair_nearest_bits(uint index) (the hair depth map) and uint dom_sigma(uint index) (layers).
-// Layers hold running sums of optical depth (the composite pass turns the per-layer amounts into
-// them; the last layer also holds everything beyond it); a point at depth d sees the layers before
-// its own and the part of its own layer in front of it (linear within a layer).
+// hair maps' window. `bias` is in normalized depth. The includer defines uint dom_word(uint index)
+// reading the deep-opacity buffer, whose texels are records of FF_DOM_RECORD(layers) words (ff_shared.h):
+// the nearest hair depth d0 (float bits), then the layers' running sums of optical depth (the last
+// layer also holds everything beyond it). A point at depth d sees the layers before its own and the
+// part of its own layer in front of it (linear within a layer).
 float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
     PcfFootprint fp;
     uint res = L.shadow.w;
     if (!pcf_footprint(hair_project(L, p), res, bias, k, fp)) return 1.0;
     int fx = fp.fx, fy = fp.fy;
     float ax = fp.ax, ay = fp.ay, d = fp.d;
-    uint layers = frame.shadow_mode.y;
+    uint layers = frame.shadow_mode.y, stride = FF_DOM_RECORD(layers);
     float spacing = dom_spacing(L), growth = dom_growth(L);
-    uint plane = res * res;
-    uint base = li * layers * plane;
+    uint first = li * res * res;
     float trans = 0.0;
     for (uint j = 0u; j <= k; ++j) {
         int ty = clamp(fy + int(j), 0, int(res) - 1);
         float wy = pcf_weight(j, k, ay);
         for (uint i = 0u; i <= k; ++i) {
             int tx = clamp(fx + int(i), 0, int(res) - 1);
-            uint texel = uint(ty) * res + uint(tx);
-            float d0 = uintBitsToFloat(hair_nearest_bits(dom_nearest_index(li, res, frame.shadow_mode.w, uvec2(tx, ty))));
+            uint rec = (first + uint(ty) * res + uint(tx)) * stride;
+            float d0 = uintBitsToFloat(dom_word(rec));
             float t = 1.0;
             if (d > d0) {
-                float start, thick;
-                uint l = dom_layer((d - d0) / spacing, growth, layers, start, thick);
+                float x = (d - d0) / spacing, start, thick;
+                uint l = dom_layer(x, growth, layers, start, thick);
                 float sigma;
                 if (l >= layers) {
-                    sigma = float(dom_sigma(base + (layers - 1u) * plane + texel));
+                    sigma = float(dom_word(rec + layers));
                 } else {
-                    float before = l > 0u ? float(dom_sigma(base + (l - 1u) * plane + texel)) : 0.0;
-                    float upto = float(dom_sigma(base + l * plane + texel));
-                    sigma = before + clamp(((d - d0) / spacing - start) / thick, 0.0, 1.0) * (upto - before);
+                    float before = l > 0u ? float(dom_word(rec + l)) : 0.0;
+                    sigma = before + clamp((x - start) / thick, 0.0, 1.0) * (float(dom_word(rec + 1u + l)) - before);
                 }
                 t = exp(-sigma / FF_DOM_SCALE);
             }
