@@ -117,7 +117,7 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds&
     f.background = scene.background;
     uint32_t n = uint32_t(std::min<size_t>(scene.lights.size(), FF_MAX_LIGHTS));
     f.counts = glm::uvec4(n, surface_path, std::max(s.pcf, 1u), std::max(s.surface_spp, 1u));
-    f.bias = glm::vec4(s.mesh_normal_offset, s.mesh_depth_bias, s.hair_depth_bias, 0.0f);
+    f.bias = glm::vec4(s.mesh_normal_offset, s.mesh_depth_bias, s.hair_depth_bias, s.dom_depth_bias);
     uint32_t mode = !s.hair_shadows ? FF_HAIR_SHADOWS_NONE
                     : s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
                                                                 : FF_HAIR_SHADOWS_BINARY;

@@ -96,7 +96,8 @@ FF_STRUCT(GpuFrame) {
     vec4 ambient;     // rgb: ambient light for meshes (times albedo)
     vec4 background;  // rgba, straight: the image is composited over it
     uvec4 counts;     // x = light count, y = surface path, z = pcf kernel size (odd, texels), w = surface spp (per axis)
-    vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels), w unused
+    vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels),
+                      // w = hair bias in the deep opacity maps (their texels)
     uvec4 shadow_mode; // x = hair shadows (FF_HAIR_SHADOWS_*), y = deep-opacity layers, z = deep-opacity
                        // filter kernel (texels per side), w = log2 of the deep-opacity nearest-depth tile (texels per side)
     GpuLight lights[FF_MAX_LIGHTS];

@@ -25,9 +25,9 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
         float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, p, bias, frame.counts.z);
         if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) {
-            // The same bias in the hair maps' texels and the deep-opacity kernel's reach.
+            // The deep opacity maps' own constant bias (their texels are finer) and their kernel's reach.
             uint kd = frame.shadow_mode.z;
-            float hair_bias = (frame.bias.z + slope * (0.5 * float(kd) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
+            float hair_bias = (frame.bias.w + slope * (0.5 * float(kd) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
             s *= dom_transmittance(L, i, p, hair_bias, kd);
         }
         if (s <= 0.0) continue;
