@@ -535,8 +535,12 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric):
                 continue
             # Deep opacity maps keep their default ratio to the hairless map (1024 : 2048).
             extra = ["--dom-res", str(res // 2)] if "dom" in args else []
-            stats, img = renderer.render(base, args + ["--shadow-res", str(res)] + extra,
-                                         f"sw_res{res}_{method}".replace(" ", "_"), frames=1)
+            try:
+                stats, img = renderer.render(base, args + ["--shadow-res", str(res)] + extra,
+                                             f"sw_res{res}_{method}".replace(" ", "_"), frames=1)
+            except RuntimeError as e:  # e.g. maps over the device's buffer limit: a missing point
+                print(f"  {e}", file=sys.stderr)
+                continue
             e = errors(ref, img, flip_metric)
             rows.append({"sweep": "shadow_res", "value": res, "method": method, **e,
                          "pixel_overflow": stats.get("pixel_overflow", 0)})
