@@ -19,6 +19,16 @@ gpu::GpuCamera make_camera(const CameraDesc& c) {
     return g;
 }
 
+// The range of dot(p - origin, dir) over the corners of b: its depth extent along a light.
+static glm::vec2 depth_range(const Bounds& b, glm::vec3 origin, glm::vec3 dir) {
+    glm::vec2 r(1e30f, -1e30f);
+    for (int i = 0; i < 8; ++i) {
+        float z = glm::dot(b.corner(i) - origin, dir);
+        r = glm::vec2(std::min(r.x, z), std::max(r.y, z));
+    }
+    return r;
+}
+
 static void basis(glm::vec3 dir, glm::vec3& x, glm::vec3& y) {
     glm::vec3 helper = std::abs(dir.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
     x = glm::normalize(glm::cross(helper, dir));
@@ -50,15 +60,9 @@ gpu::GpuLight make_light(const LightDesc& l, const Bounds& bounds_in, uint32_t r
         float half = glm::radians(l.cone_deg);
         // One texel of margin so the cone's edge is inside the map.
         float tan_half = std::tan(half) * (1.0f + 2.0f / float(res));
-        float zmin = 1e30f, zmax = -1e30f;
-        for (int i = 0; i < 8; ++i) {
-            glm::vec3 corner((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
-            float z = glm::dot(corner - l.position, dir);
-            zmin = std::min(zmin, z);
-            zmax = std::max(zmax, z);
-        }
-        float far_ = std::max(zmax * 1.01f, 1e-3f);
-        float near_ = std::max(zmin * 0.99f, far_ * 1e-4f);
+        const glm::vec2 z = depth_range(b, l.position, dir);
+        float far_ = std::max(z.y * 1.01f, 1e-3f);
+        float near_ = std::max(z.x * 0.99f, far_ * 1e-4f);
         g.origin = glm::vec4(l.position, float(FF_LIGHT_SPOT));
         g.direction = glm::vec4(dir, std::cos(half));
         g.axis_x = glm::vec4(x, 1.0f / tan_half);
@@ -76,8 +80,7 @@ glm::vec4 hair_window(const gpu::GpuLight& g, const Bounds& hair) {
     const uint32_t res = g.shadow.w;
     glm::vec2 lo(1e30f), hi(-1e30f);
     for (int c = 0; c < 8; ++c) {
-        glm::vec3 p((c & 1) ? hair.hi.x : hair.lo.x, (c & 2) ? hair.hi.y : hair.lo.y, (c & 4) ? hair.hi.z : hair.lo.z);
-        glm::vec3 rel = p - glm::vec3(g.origin);
+        glm::vec3 rel = hair.corner(c) - glm::vec3(g.origin);
         float z = glm::dot(rel, glm::vec3(g.direction));
         // A corner at or behind a spot light's near plane: the hair's image is unbounded there.
         if (spot && z <= g.depth.x) return whole;
@@ -130,20 +133,13 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds&
         // Deep-opacity layers: the first one shadow texel thick at the front of the hair (depth
         // resolution to match the map's lateral resolution), unless set; growing geometrically to
         // span the hair's depth along the light.
-        const glm::vec3 dir(g.direction), origin(g.origin);
-        float z_lo = 1e30f, z_hi = -1e30f;
-        for (int c = 0; c < 8 && !hair_bounds.empty(); ++c) {
-            glm::vec3 p((c & 1) ? hair_bounds.hi.x : hair_bounds.lo.x, (c & 2) ? hair_bounds.hi.y : hair_bounds.lo.y,
-                        (c & 4) ? hair_bounds.hi.z : hair_bounds.lo.z);
-            float z = glm::dot(p - origin, dir);
-            z_lo = std::min(z_lo, z);
-            z_hi = std::max(z_hi, z);
-        }
+        const glm::vec2 z = hair_bounds.empty() ? glm::vec2(0.0f)
+                                                : depth_range(hair_bounds, glm::vec3(g.origin), glm::vec3(g.direction));
         const bool spot = uint32_t(g.origin.w) == FF_LIGHT_SPOT;
-        const float span = z_hi > z_lo ? z_hi - z_lo : 1.0f;
+        const float span = z.y > z.x ? z.y - z.x : 1.0f;
         float first = s.dom_spacing;
         if (mode == FF_HAIR_SHADOWS_DOM) g.hair_map = hair_window(g, hair_bounds);
-        if (!(first > 0.0f)) first = (spot ? g.depth.z * std::max(z_lo, g.depth.x) : g.depth.z) * g.hair_map.w;
+        if (!(first > 0.0f)) first = (spot ? g.depth.z * std::max(z.x, g.depth.x) : g.depth.z) * g.hair_map.w;
         first = std::max(first, 1e-6f);
         g.depth.w = first / (g.depth.y - g.depth.x);
         g.shadow.z = std::bit_cast<uint32_t>(s.dom_growth >= 1.0f ? s.dom_growth : dom_growth_for(first, span, f.shadow_mode.y));

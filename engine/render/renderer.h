@@ -54,9 +54,9 @@ private:
     SurfacePass surface_;
     StrandPass strands_;
     ResolvePass resolve_;
-    std::optional<RaytracePass> raytrace_;
-    std::optional<LodPass> lod_;  // with settings.lod
-    const DrawList* camera_list() const;  // created on first use of Method::raytrace
+    std::optional<RaytracePass> raytrace_;  // created on first use of Method::raytrace
+    std::optional<LodPass> lod_;            // with settings.lod
+    const DrawList* camera_list() const;    // the camera's draw list: the LOD pass's, or the full one
     vk::Timer timer_;
     vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
     bool mesh_shadows_valid_ = false;

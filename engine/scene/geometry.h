@@ -44,6 +44,8 @@ struct Bounds {
     bool empty() const { return lo.x > hi.x; }
     glm::vec3 center() const { return 0.5f * (lo + hi); }
     glm::vec3 extent() const { return hi - lo; }
+    // Corner i (0..7): bit 0 picks hi.x, bit 1 hi.y, bit 2 hi.z.
+    glm::vec3 corner(int i) const { return {(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z}; }
 };
 
 }  // namespace ff

@@ -56,8 +56,7 @@ TEST(LightMaps, HairWindowHoldsTheHairAndZoomsOntoIt) {
         EXPECT_EQ(L.shadow.w, 1024u);
         double edge = 0.0;
         for (int c = 0; c < 8; ++c) {
-            glm::vec3 p((c & 1) ? hair.hi.x : hair.lo.x, (c & 2) ? hair.hi.y : hair.lo.y, (c & 4) ? hair.hi.z : hair.lo.z);
-            glm::dvec2 uv = hair_uv(L, p);
+            glm::dvec2 uv = hair_uv(L, hair.corner(c));
             EXPECT_LE(std::abs(uv.x), 1.0) << "corner " << c;
             EXPECT_LE(std::abs(uv.y), 1.0) << "corner " << c;
             edge = std::max(edge, std::max(std::abs(uv.x), std::abs(uv.y)));

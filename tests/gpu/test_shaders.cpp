@@ -574,9 +574,7 @@ TEST_F(ShaderShadow, Projection) {
     Rng rng(4);
     for (uint32_t li = 0; li < 3; ++li) {
         for (int c = 0; c < 8; ++c) {
-            cases.push_back(v4(glm::vec3((c & 1) ? bounds.hi.x : bounds.lo.x, (c & 2) ? bounds.hi.y : bounds.lo.y,
-                                         (c & 4) ? bounds.hi.z : bounds.lo.z),
-                               float(li)));
+            cases.push_back(v4(bounds.corner(c), float(li)));
             kinds.push_back(on_bounds);
         }
         for (int i = 0; i < 500; ++i) {
