@@ -38,7 +38,6 @@ static const char* usage =
     "                           the hair, so their texels are finer than the --shadow-res map's)\n"
     "  --dom-spacing S          first layer's thickness, world units (default: one deep-opacity texel)\n"
     "  --dom-growth G           each layer G times the one before (default: the layers span the hair)\n"
-    "  --dom-tile T             nearest hair depth kept per T x T texels: 1 (default), 2, 4, 8, 16\n"
     "  --dom-pcf K              deep opacity filter, texels per side (default 1: bilinear)\n"
     "  --shadow-cache on|off    keep shadow buffers between frames (default on; off remakes them every\n"
     "                           frame, as moving hair needs: what --frames timings then include)\n"
@@ -84,9 +83,7 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
           << ", \"pixel_overflow\": " << s.pixel_overflow << ", \"max_list\": " << s.max_list << ",\n  \"bands\": "
           << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << ",\n  \"lod\": {\"strands\": "
           << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
-          << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "},\n  \"shadow_lod\": {\"strands\": "
-          << s.shadow_lod_strands << ", \"culled\": " << s.shadow_lod_culled << ", \"thinned\": " << s.shadow_lod_thinned
-          << ", \"segments\": " << s.shadow_lod_segments << ", \"simplified\": " << s.shadow_lod_simplified << "}\n}\n";
+          << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";
         if (!f) return fail(path + ": write failed");
     }
     std::error_code ec;
@@ -205,8 +202,6 @@ int main(int argc, char** argv) {
                 return bad("--dom-spacing: expects a positive number (world units)");
         } else if (a == "--dom-res") {
             if (!uint_opt(settings.dom_res)) return bad("--dom-res: expects a positive integer");
-        } else if (a == "--dom-tile") {
-            if (!uint_opt(settings.dom_tile)) return bad("--dom-tile: expects a positive integer");
         } else if (a == "--dom-pcf") {
             if (!uint_opt(settings.dom_pcf)) return bad("--dom-pcf: expects a positive integer");
         } else if (a == "--dom-growth") {
@@ -310,8 +305,7 @@ int main(int argc, char** argv) {
             " segments drawn, " + std::to_string(stats.lod_culled) + " culled, " + std::to_string(stats.lod_thinned) +
             " thinned, " + std::to_string(stats.lod_simplified) + " segments simplified away; lights: " +
             (settings.hair_shadows && settings.hair_shadow_mode == HairShadowMode::dom
-                 ? std::to_string(stats.shadow_lod_strands) + " strands / " + std::to_string(stats.shadow_lod_segments) +
-                       " segments"
+                 ? std::string("every strand, thinned in the deep-opacity walk")
                  : std::string("full detail (the binary buffer is not coverage-based)")));
     if (stats.segments > 0) {
         say("  fragments: " + std::to_string(stats.fragments) + " stored (" + std::to_string(stats.pool_bytes >> 20) +

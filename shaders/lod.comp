@@ -1,18 +1,16 @@
 #version 460
-// Level of detail for one view (the camera, or a light's shadow buffer): one thread per strand
-// builds that view's draw list, modelling no more than the view needs (README "Level of detail"):
+// Level of detail for the camera's view: one thread per strand builds the view's draw list,
+// modelling no more than the view needs (README "Level of detail"):
 //  - culling: a strand whose projected points (widened by its width) all lie outside the view costs
 //    nothing;
-//  - stochastic simplification (Cook, Halstead, Planck & Ryu 2007): a strand projected thinner than
-//    `lod_px` is kept with probability f = width / lod_px, decided by a fixed per-strand random key
-//    (key < f), and kept strands are widened by 1 / f, so expected coverage and colour are preserved.
-//    The kept set only shrinks as f falls: what is drawn far away is a subset of what is drawn near,
-//    and strands leave one at a time as the view recedes rather than all at once;
+//  - stochastic thinning (thinning.glsl): a strand projected thinner than `lod_px` is kept with
+//    probability f = width / lod_px and widened by 1 / f, so expected coverage and colour are
+//    preserved; strands leave one at a time as the view recedes rather than all at once;
 //  - polyline simplification: interior points are dropped while every dropped point stays within
 //    lod_px / 2 of the simplified line in the view.
-// Strands crossing the near plane are kept whole. Thinning is applied where coverage is what counts
-// (the camera, deep opacity maps); the binary shadow buffer marks a whole texel for any strand, so
-// thinning would lighten it: its views are only culled and simplified.
+// Strands crossing the near plane are kept whole. (The deep opacity maps thin the light views in
+// their own walk, shadow_hair.comp; the binary shadow buffer marks a whole texel for any strand, so
+// it draws every strand.)
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 #include "frame.glsl"
@@ -27,41 +25,17 @@ layout(set = 0, binding = 5, std430) writeonly buffer DrawStrands { uvec2 draw_s
 layout(set = 0, binding = 6, std430) buffer Counters { uint counters[]; };
 layout(push_constant) uniform Push {
     uint strand_count;
-    uint view;         // 0: camera; 1 + i: light i
-    float lod_px;      // the screen-space error setting, in the view's pixels (texels for a light)
-    uint thin;         // 1: stochastic thinning (coverage-preserving views only), 0: culling and simplification
+    float lod_px;      // the screen-space error setting, pixels
 } pc;
 
-float shadow_texel(uint i) { return 0.0; }
-#include "shadow.glsl"
+#include "thinning.glsl"
 
 const float NEAR = 1e-4;
 
-// (x, y) in the view's pixels, pixels per world unit at p, and whether p is in front of the view.
+// (x, y) in pixels, pixels per world unit at p, and whether p is in front of the camera.
 vec4 view_project(vec3 p) {
-    if (pc.view == 0u) {
-        vec3 s = camera_project(frame.camera, p);
-        return vec4(s.xy, camera_pixels_per_unit(frame.camera, max(s.z, NEAR)), s.z > NEAR ? 1.0 : 0.0);
-    }
-    GpuLight L = frame.lights[pc.view - 1u];
-    vec4 q = hair_project(L, p);
-    float res = float(L.shadow.w);
-    bool front = uint(L.origin.w) != FF_LIGHT_SPOT || q.w > L.depth.x;
-    return vec4((q.xy * 0.5 + 0.5) * res, 1.0 / hair_texel_size(L, max(q.w, 1e-6)), front ? 1.0 : 0.0);
-}
-
-vec2 view_size() {
-    if (pc.view == 0u) return vec2(frame.camera.size.xy);
-    return vec2(float(frame.lights[pc.view - 1u].shadow.w));
-}
-
-uint hash(uint x) {
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
+    vec3 s = camera_project(frame.camera, p);
+    return vec4(s.xy, camera_pixels_per_unit(frame.camera, max(s.z, NEAR)), s.z > NEAR ? 1.0 : 0.0);
 }
 
 // Distance from p to the segment a-b (2D).
@@ -96,7 +70,7 @@ void main() {
             lo = min(lo, q.xy);
             hi = max(hi, q.xy);
         }
-        vec2 size = view_size();
+        vec2 size = vec2(frame.camera.size.xy);
         float margin = 0.5 * max_w + 2.0;
         if (all_front && (hi.x < -margin || hi.y < -margin || lo.x > size.x + margin || lo.y > size.y + margin)) {
             atomicAdd(counters[FF_LOD_CULLED], 1u);
@@ -105,11 +79,10 @@ void main() {
         }
         float scale = 1.0;
         bool simplify = all_front && pc.lod_px > 0.0;
-        if (simplify && pc.thin != 0u) {
+        if (simplify) {
             vec4 root = view_project(points[p0].xyz);
-            float f = min(1.0, points[p0].w * root.z / pc.lod_px);
-            float key = float(hash(strand * 0x9e3779b9u + 0x632be5abu) >> 8) * (1.0 / 16777216.0);
-            if (key >= f) {
+            float f = thinning_fraction(points[p0].w * root.z, pc.lod_px);
+            if (thinning_key(strand) >= f) {
                 atomicAdd(counters[FF_LOD_THINNED], 1u);
                 drop(k, range);
                 continue;

@@ -2,8 +2,9 @@
 // Composite scene-and-hair shadow buffer (seed Fig. 13.2c): per texel, the nearer of the hairless
 // depth and the hair depth (mode FF_HAIR_SHADOWS_BINARY; both maps share one projection). With deep
 // opacity maps (FF_HAIR_SHADOWS_DOM) the composite is the hairless map alone (copied by the caller:
-// hair shadows come from the layers), and each hair texel's record gets its nearest hair depth and
-// its layers become running sums of optical depth, so a lookup reads one record, two of its layers.
+// hair shadows come from the layers), and each hair texel's record gets its nearest hair depth as
+// float bits and its layers become running sums of optical depth, so a lookup reads one record,
+// two of its layers.
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 layout(local_size_x = FF_LINEAR_GROUP) in;
@@ -15,21 +16,16 @@ layout(push_constant) uniform Push {
     uint count;   // texels of all lights
     uint mode;    // FF_HAIR_SHADOWS_BINARY or FF_HAIR_SHADOWS_DOM
     uint layers;  // deep-opacity layers per light
-    uint plane;   // hair-map texels per light
-    uint res;     // hair-map resolution
-    uint shift;   // log2 of the nearest-depth tile (shadow.glsl dom_nearest_index)
 } pc;
-float shadow_texel(uint i) { return 0.0; }
-#include "shadow.glsl"
 void main() {
     for (uint i = gl_GlobalInvocationID.x; i < pc.count; i += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         if (pc.mode != FF_HAIR_SHADOWS_DOM) {
             composite[i] = min(mesh_depth[i], uintBitsToFloat(hair_depth[i]));
             continue;
         }
-        uint light = i / pc.plane, texel = i - light * pc.plane;
         uint at = i * FF_DOM_RECORD(pc.layers);
-        dom[at] = hair_depth[dom_nearest_index(light, pc.res, pc.shift, uvec2(texel % pc.res, texel / pc.res))];
+        uint nearest = dom[at];  // complemented float bits; 0: no hair (ff_shared.h)
+        dom[at] = nearest == 0u ? floatBitsToUint(FF_SHADOW_EMPTY) : ~nearest;
         uint sum = 0u;
         for (uint l = 1u; l <= pc.layers; ++l) {
             sum += dom[at + l];

@@ -5,6 +5,8 @@
 //    A strand thinner than a texel marks the texels its centre line crosses; a wider one the
 //    texels across its width too (across only: spreading along it would put its own nearer
 //    depths onto the texels a lit strand reads).
+//  mode FF_HAIR_MAP_DOM_NEAREST: the same into the deep-opacity records' first word, which keeps the
+//    complemented bits (ff_shared.h): atomicMax on them finds the nearest.
 //  mode FF_HAIR_MAP_OPACITY: deep opacity maps (Yuksel & Keyser 2008). Each texel the segment
 //    crosses receives the optical depth -ln(1 - c) of the segment's coverage c of that texel
 //    (its width times its length inside the texel, over the texel's area, times its opacity),
@@ -24,28 +26,37 @@ layout(push_constant) uniform Push {
     uint light;
     uint strand_count;
     uint mode;
-    uint res;  // the map drawn: the hair depth map's (coarser by FF_DOM nearest tiles with deep opacity) or the layers'
+    uint res;  // the hair maps' resolution (GpuLight.shadow.w)
+    float thin_px;  // > 0: stochastic thinning below this width, texels (deep opacity with level of detail)
 } pc;
 
 float shadow_texel(uint i) { return 0.0; }
 #include "shadow.glsl"
 #include "strand_geometry.glsl"
+#include "thinning.glsl"
 
 void deposit(GpuLight L, uint res, ivec2 t, float d, float coverage) {
     if (t.x < 0 || t.y < 0 || t.x >= int(res) || t.y >= int(res) || coverage <= 0.0) return;
     uint texel = uint(t.y) * res + uint(t.x);
+    // Dense hair hits the same texels many times: a plain read skips most depth atomics.
     if (pc.mode == FF_HAIR_MAP_DEPTH) {
-        // Dense hair hits the same texels many times: a plain read skips most atomics.
         uint at = pc.light * res * res + texel, bits = floatBitsToUint(d);
         if (hair_depth[at] > bits) atomicMin(hair_depth[at], bits);
         return;
     }
     uint layers = frame.shadow_mode.y;
-    float d0 = uintBitsToFloat(hair_depth[dom_nearest_index(pc.light, res, frame.shadow_mode.w, uvec2(t))]);
+    uint rec = (pc.light * res * res + texel) * FF_DOM_RECORD(layers);
+    if (pc.mode == FF_HAIR_MAP_DOM_NEAREST) {
+        uint inv = ~floatBitsToUint(d);
+        if (dom[rec] < inv) atomicMax(dom[rec], inv);
+        return;
+    }
+    // The record's nearest depth is set: the depth walk visited this texel with this same strand.
+    float d0 = uintBitsToFloat(~dom[rec]);
     float start, thick;
     uint k = min(dom_layer(max(d - d0, 0.0) / dom_spacing(L), dom_growth(L), layers, start, thick), layers - 1u);
-    float sigma = -log(1.0 - min(coverage, 0.999));
-    atomicAdd(dom[(pc.light * res * res + texel) * FF_DOM_RECORD(layers) + 1u + k], uint(sigma * FF_DOM_SCALE + 0.5));
+    float sigma = fast_neg_log(1.0 - min(coverage, 0.999));
+    atomicAdd(dom[rec + 1u + k], uint(sigma * FF_DOM_SCALE + 0.5));
 }
 
 // The walk's current texel: its line length so far is deposited when the walk leaves it, so the
@@ -71,14 +82,14 @@ void flush(GpuLight L, uint res, Run r) {
     }
 }
 
-void draw_segment(uint s, inout Run run) {
+void draw_segment(uint s, float thin_widen, inout Run run) {
     GpuLight L = frame.lights[pc.light];
     uint res = pc.res;
     GpuDrawSegment seg = segments[s];
     uint ip, ia, ib, in_;
     draw_points(seg, ip, ia, ib, in_);
     vec4 a = points[ia], b = points[ib];
-    float widen = uintBitsToFloat(seg.v.w);
+    float widen = uintBitsToFloat(seg.v.w) * thin_widen;
     a.w *= widen;
     b.w *= widen;
     float opacity = 0.5 * (colors[ia].a + colors[ib].a);
@@ -97,7 +108,7 @@ void draw_segment(uint s, inout Run run) {
     // it: the inner m - 2 covered fully, the outer two (w - m + 2) / 2 each (w itself when m = 1),
     // so the deposited area is exactly w x length (up to 32 texels across; a wider strand is drawn
     // 32 texels wide).
-    float w = 0.5 * (a.w + b.w) / hair_texel_size(L, max(min(qa.w, qb.w), 1e-6)) * float(L.shadow.w) / float(res);
+    float w = 0.5 * (a.w + b.w) / hair_texel_size(L, max(min(qa.w, qb.w), 1e-6));
     int m = int(clamp(ceil(w), 1.0, 32.0));
     float w_edge = m == 1 ? w : min(0.5 * (w - float(m) + 2.0), 1.0);
     vec2 dir2 = tb - ta;
@@ -147,11 +158,26 @@ void main() {
     // One thread per strand, its segments in order (grid-stride: dispatches are capped at 65535 groups).
     for (uint k = gl_GlobalInvocationID.x; k < pc.strand_count; k += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         uvec2 range = strand_segments[k];
+        if (range.y == 0u) continue;
+        GpuLight L = frame.lights[pc.light];
+        // Thinning by the root's width in this light's hair map; both deep-opacity walks decide alike.
+        float widen = 1.0;
+        if (pc.thin_px > 0.0) {
+            GpuDrawSegment first = segments[range.x];
+            uint ip, ia, ib, in_;
+            draw_points(first, ip, ia, ib, in_);
+            vec4 root = points[ia];
+            vec4 q = hair_project(L, root.xyz);
+            if (uint(L.origin.w) != FF_LIGHT_SPOT || q.w > L.depth.x) {  // a root behind a spot light: kept whole
+                float f = thinning_fraction(root.w / hair_texel_size(L, q.w), pc.thin_px);
+                if (thinning_key(first.v.y & FF_SEG_STRAND_MASK) >= f) continue;
+                widen = 1.0 / f;
+            }
+        }
         Run run;
         run.m = 0;
         run.cell = ivec2(-1000000);
-        for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, run);
-        GpuLight L = frame.lights[pc.light];
+        for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, widen, run);
         flush(L, pc.res, run);
     }
 }

@@ -124,8 +124,7 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds&
     uint32_t mode = !s.hair_shadows ? FF_HAIR_SHADOWS_NONE
                     : s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
                                                                 : FF_HAIR_SHADOWS_BINARY;
-    f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), std::max(s.dom_pcf, 1u),
-                               mode == FF_HAIR_SHADOWS_DOM ? uint32_t(std::countr_zero(std::max(s.dom_tile, 1u))) : 0u);
+    f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), std::max(s.dom_pcf, 1u), 0u);
     for (uint32_t i = 0; i < n; ++i) {
         f.lights[i] = make_light(scene.lights[i], bounds, s.shadow_res, i * s.shadow_res * s.shadow_res);
         gpu::GpuLight& g = f.lights[i];

@@ -6,45 +6,39 @@
 
 namespace ff {
 
-Result<LodPass> LodPass::create(vk::Context& ctx, const GpuScene& scene, uint32_t views) {
+Result<LodPass> LodPass::create(vk::Context& ctx, const GpuScene& scene) {
     LodPass p;
     VkDeviceSize seg_bytes = std::max<VkDeviceSize>(VkDeviceSize(scene.segment_count) * sizeof(gpu::GpuDrawSegment), 16);
     if (seg_bytes > ctx.properties.limits.maxStorageBufferRange)
         return fail("lod: " + std::to_string(scene.segment_count) +
                     " segments exceed one storage buffer's draw list; render with --lod off");
-    for (uint32_t v = 0; v < views; ++v) {
-        DrawList l;
-        FF_TRY(segs, vk::Buffer::create(ctx, seg_bytes, 0, vk::Memory::gpu, "LOD draw segments"));
-        FF_TRY(strands, vk::Buffer::create(ctx, std::max<VkDeviceSize>(VkDeviceSize(scene.drawn_strand_count) * 8, 16), 0,
-                                           vk::Memory::gpu, "LOD draw strands"));
-        FF_TRY(counts, vk::Buffer::create(ctx, FF_LOD_COUNT * sizeof(uint32_t), 0, vk::Memory::host, "LOD counts"));
-        l.segments = std::move(segs);
-        l.strands = std::move(strands);
-        l.counts = std::move(counts);
-        l.capacity_segments = scene.segment_count;
-        l.capacity_strands = scene.drawn_strand_count;
-        p.lists_.push_back(std::move(l));
-    }
+    FF_TRY(segs, vk::Buffer::create(ctx, seg_bytes, 0, vk::Memory::gpu, "LOD draw segments"));
+    FF_TRY(strands, vk::Buffer::create(ctx, std::max<VkDeviceSize>(VkDeviceSize(scene.drawn_strand_count) * 8, 16), 0,
+                                       vk::Memory::gpu, "LOD draw strands"));
+    FF_TRY(counts, vk::Buffer::create(ctx, FF_LOD_COUNT * sizeof(uint32_t), 0, vk::Memory::host, "LOD counts"));
+    p.list_.segments = std::move(segs);
+    p.list_.strands = std::move(strands);
+    p.list_.counts = std::move(counts);
+    p.list_.capacity_segments = scene.segment_count;
+    p.list_.capacity_strands = scene.drawn_strand_count;
     std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
     for (int i = 1; i <= 6; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    FF_TRY(pipe, vk::Pipeline::compute(ctx, "lod.comp", types, 4 * sizeof(uint32_t)));
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, "lod.comp", types, 2 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
     return p;
 }
 
-void LodPass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t view, float lod_px,
-                     bool thin) {
-    DrawList& l = lists_.at(view);
+void LodPass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, float lod_px) {
+    DrawList& l = list_;
     vkCmdFillBuffer(cmd, l.counts.handle, 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cmd);  // counters cleared before the appends
     if (scene.drawn_strand_count > 0) {
         pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.full.strands}, {&scene.segments}, {&l.segments},
                              {&l.strands}, {&l.counts}});
         struct {
-            uint32_t strands, view;
+            uint32_t strands;
             float lod_px;
-            uint32_t thin;
-        } push{scene.drawn_strand_count, view, lod_px, thin ? 1u : 0u};
+        } push{scene.drawn_strand_count, lod_px};
         pipeline_.push(cmd, push);
         vkCmdDispatch(cmd, std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u),
                       1, 1);
@@ -52,8 +46,8 @@ void LodPass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScen
     vk::barrier(cmd);  // the shadow and strand passes read the list
 }
 
-LodCounts LodPass::counts(uint32_t view) const {
-    const auto* c = static_cast<const uint32_t*>(lists_.at(view).counts.mapped);
+LodCounts LodPass::counts() const {
+    const auto* c = static_cast<const uint32_t*>(list_.counts.mapped);
     LodCounts r;
     r.segments = c[FF_LOD_SEGMENTS];
     r.strands = c[FF_LOD_STRANDS];

@@ -64,8 +64,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->gpu_ = std::move(gpu);
     const bool dom = settings.hair_shadow_mode == HairShadowMode::dom;
     FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, hair_map_res(settings),
-                                      uint32_t(std::max<size_t>(scene.lights.size(), 1)), dom ? settings.dom_layers : 0,
-                                      dom ? settings.dom_tile : 1));
+                                      uint32_t(std::max<size_t>(scene.lights.size(), 1)), dom ? settings.dom_layers : 0));
     r->shadow_ = std::move(shadow);
     FF_TRY(surface, SurfacePass::create(ctx, rq));
     r->surface_ = std::move(surface);
@@ -74,7 +73,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
     if (settings.lod) {
         if (!(settings.lod_px > 0.0f) || settings.lod_px > 64.0f) return fail("lod-px: must be in (0, 64]");
-        FF_TRY(lod, LodPass::create(ctx, *r->gpu_, 1 + uint32_t(scene.lights.size())));
+        FF_TRY(lod, LodPass::create(ctx, *r->gpu_));
         r->lod_ = std::move(lod);
     }
     FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
@@ -102,8 +101,8 @@ void Renderer::set_camera(const CameraDesc& camera) {
     scene_.camera = camera;
 }
 
-std::vector<uint32_t> Renderer::drawn_strands(uint32_t view) const {
-    const DrawList& l = lod_ ? lod_->list(view) : gpu_->full;
+std::vector<uint32_t> Renderer::drawn_strands() const {
+    const DrawList& l = *camera_list();
     std::vector<glm::uvec2> ranges(l.capacity_strands);
     if (!ranges.empty()) vk::download(*ctx_, l.strands, ranges.data(), ranges.size() * sizeof(glm::uvec2));
     std::vector<uint32_t> kept;
@@ -112,7 +111,7 @@ std::vector<uint32_t> Renderer::drawn_strands(uint32_t view) const {
     return kept;
 }
 
-const DrawList* Renderer::camera_list() const { return lod_ ? &lod_->list(0) : &gpu_->full; }
+const DrawList* Renderer::camera_list() const { return lod_ ? &lod_->list() : &gpu_->full; }
 
 uint32_t Renderer::hair_method() const {
     switch (settings_.method) {
@@ -227,31 +226,28 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
 
     // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on the
     // first frame and kept unless settings.cache_shadows is off (a Renderer's scene and settings do
-    // not change; the viewer makes a new one when they do). The light views' level of detail is
-    // made with them.
+    // not change; the viewer makes a new one when they do).
     std::vector<Step> steps;
     const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
     if (!mesh_shadows_valid_)
         steps.push_back({"shadow.mesh", [&](VkCommandBuffer cmd) { shadow_.record_mesh(cmd, timer_, frame_, *gpu_); }});
-    std::vector<const DrawList*> light_lists(std::max<size_t>(scene_.lights.size(), 1), &gpu_->full);
     if (!hair_shadows_valid_) {
-        // Light views get their own level of detail with deep opacity maps, where coverage is what
-        // counts; the binary buffer marks a whole texel for any strand, so thinning or simplifying
-        // would change it: it draws every segment.
-        if (lod_ && settings_.hair && dom && settings_.hair_shadows) {
-            for (uint32_t i = 0; i < scene_.lights.size(); ++i) light_lists[i] = &lod_->list(1 + i);
-            steps.push_back({"lod.lights", [&](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "lod.lights");
-                                 for (uint32_t i = 0; i < scene_.lights.size(); ++i)
-                                     lod_->record(cmd, frame_, *gpu_, 1 + i, settings_.lod_px, true);
-                                 timer_.end(cmd);
+        // The light views draw every strand; with level of detail the deep opacity maps thin them
+        // stochastically (coverage is what counts there) in their walk. The binary buffer marks a
+        // whole texel for any strand, so thinning would change it.
+        const float thin_px = lod_ && dom ? settings_.lod_px : 0.0f;
+        const uint32_t hair_mode = !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
+                                   : dom                                       ? FF_HAIR_SHADOWS_DOM
+                                                                               : FF_HAIR_SHADOWS_BINARY;
+        steps.push_back({"shadow.hair", [&, hair_mode](VkCommandBuffer cmd) {
+                             shadow_.record_hair_depth(cmd, timer_, frame_, *gpu_, hair_mode, thin_px);
+                         }});
+        if (hair_mode == FF_HAIR_SHADOWS_DOM)
+            steps.push_back({"shadow.opacity", [&](VkCommandBuffer cmd) {
+                                 shadow_.record_hair_opacity(cmd, timer_, frame_, *gpu_, thin_px);
                              }});
-        }
-        steps.push_back({"shadow.hair", [&](VkCommandBuffer cmd) {
-                             shadow_.record_hair(cmd, timer_, frame_, *gpu_, light_lists,
-                                                 !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
-                                                 : dom ? FF_HAIR_SHADOWS_DOM
-                                                       : FF_HAIR_SHADOWS_BINARY);
+        steps.push_back({"shadow.composite", [&, hair_mode](VkCommandBuffer cmd) {
+                             shadow_.record_composite(cmd, timer_, hair_mode);
                          }});
     }
     steps.push_back({"surface", [&](VkCommandBuffer cmd) {
@@ -261,7 +257,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         if (lod_)
             steps.push_back({"lod", [&](VkCommandBuffer cmd) {
                                  timer_.begin(cmd, "lod");
-                                 lod_->record(cmd, frame_, *gpu_, 0, settings_.lod_px, true);
+                                 lod_->record(cmd, frame_, *gpu_, settings_.lod_px);
                                  timer_.end(cmd);
                              }});
         steps.push_back({"strands.shade", [&](VkCommandBuffer cmd) {
@@ -316,21 +312,12 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         stats->retries = retries;
         stats->pool_bytes = strands_.nodes.size;
         if (lod_ && settings_.hair) {
-            LodCounts c = lod_->counts(0);
+            LodCounts c = lod_->counts();
             stats->lod_strands = c.strands;
             stats->lod_culled = c.culled;
             stats->lod_thinned = c.thinned;
             stats->lod_segments = c.segments;
             stats->lod_simplified = c.simplified;
-            const bool light_lod = settings_.hair_shadow_mode == HairShadowMode::dom && settings_.hair_shadows;
-            for (uint32_t v = 1; v <= scene_.lights.size() && light_lod; ++v) {
-                LodCounts l = lod_->counts(v);
-                stats->shadow_lod_strands += l.strands;
-                stats->shadow_lod_culled += l.culled;
-                stats->shadow_lod_thinned += l.thinned;
-                stats->shadow_lod_segments += l.segments;
-                stats->shadow_lod_simplified += l.simplified;
-            }
         } else {
             stats->lod_strands = gpu_->drawn_strand_count;
             stats->lod_segments = gpu_->segment_count;

@@ -1,6 +1,6 @@
 // One frame of filiform, as a short sequence of passes (README "How a frame is made"):
-//   [shadow.mesh -> (lod.lights) -> shadow.hair (-> shadow.opacity) -> shadow.composite]  first frame
-//   surface -> lod -> strands.shade -> [strands -> resolve] per band                       every frame
+//   [shadow.mesh -> shadow.hair (-> shadow.opacity) -> shadow.composite]  first frame
+//   surface -> lod -> strands.shade -> [strands -> resolve] per band       every frame
 // The CLI, the viewer and the tests all render through this class.
 #pragma once
 
@@ -37,9 +37,9 @@ public:
     const GpuScene& gpu_scene() const { return *gpu_; }
     std::shared_ptr<const GpuScene> shared_gpu_scene() const { return gpu_; }
     bool ray_query() const { return surface_.ray_query; }
-    // After render(): the strands (indices in GPU order) the level-of-detail pass kept in a view
-    // (0 = camera, 1 + i = light i); every drawn strand without level of detail. For tests and tools.
-    std::vector<uint32_t> drawn_strands(uint32_t view) const;
+    // After render(): the strands (indices in GPU order) the level-of-detail pass kept in the
+    // camera's view; every drawn strand without level of detail. For tests and tools.
+    std::vector<uint32_t> drawn_strands() const;
 
 private:
     Renderer() = default;

@@ -41,7 +41,6 @@ struct RenderSettings {
     HairShadowMode hair_shadow_mode = HairShadowMode::binary;  // the seed method (README "Hair shadows")
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
     uint32_t dom_res = 1024;         // deep opacity maps' resolution (their window zooms onto the hair)
-    uint32_t dom_tile = 1;           // deep opacity: nearest hair depth kept per tile x tile texels
     uint32_t dom_pcf = 1;            // deep-opacity filter kernel, texels per side (1 = bilinear)
     float dom_growth = 0.0f;         // layer growth ratio; 0 = span the hair's depth
     float dom_spacing = 0.0f;        // first layer's thickness, world units; 0 = one deep-opacity texel
@@ -78,8 +77,6 @@ struct FrameStats {
     // Level of detail, camera view and all light views summed (drawn / culled / thinned strands,
     // drawn / simplified-away segments).
     uint64_t lod_strands = 0, lod_culled = 0, lod_thinned = 0, lod_segments = 0, lod_simplified = 0;
-    uint64_t shadow_lod_strands = 0, shadow_lod_culled = 0, shadow_lod_thinned = 0, shadow_lod_segments = 0,
-             shadow_lod_simplified = 0;
 };
 
 // The hair maps' resolution: deep opacity maps have their own; the binary composite shares the

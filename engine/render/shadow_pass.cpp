@@ -8,15 +8,11 @@
 namespace ff {
 
 Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t hair_res, uint32_t lights,
-                                      uint32_t dom_layers, uint32_t dom_tile) {
+                                      uint32_t dom_layers) {
     ShadowPass p;
     p.ctx_ = &ctx;
     p.res = res;
     p.hair_res = hair_res;
-    p.dom_tile = dom_tile;
-    if (!std::has_single_bit(dom_tile) || dom_tile > 16 || hair_res % dom_tile != 0)
-        return fail("dom-tile: " + std::to_string(dom_tile) + " must be 1, 2, 4, 8 or 16 and divide dom-res " +
-                    std::to_string(hair_res));
     p.lights = lights;
     uint32_t limit = ctx.properties.limits.maxImageDimension2D;
     if (res < 16 || res > limit)
@@ -37,7 +33,8 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
         return fail("dom-res: " + std::to_string(lights) + " light(s) at " + std::to_string(hair_res) + "^2 need " +
                     std::to_string(hair_bytes >> 20) + " MiB per hair map, over the device's storage buffer limit of " +
                     std::to_string(range >> 20) + " MiB; lower --dom-res");
-    FF_TRY(hair, vk::Buffer::create(ctx, hair_bytes, 0, vk::Memory::gpu, "hair shadow"));
+    // With deep opacity maps the nearest hair depths are in their records: a placeholder keeps the binding valid.
+    FF_TRY(hair, vk::Buffer::create(ctx, dom_layers ? 16 : hair_bytes, 0, vk::Memory::gpu, "hair shadow"));
     FF_TRY(comp, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "composite shadow"));
     p.mesh_depth = std::move(mesh);
     p.hair_depth = std::move(hair);
@@ -64,11 +61,11 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            4 * sizeof(uint32_t)));
+                                            5 * sizeof(uint32_t)));
     FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            6 * sizeof(uint32_t)));
+                                            3 * sizeof(uint32_t)));
     p.mesh_ = std::move(mesh_pipe);
     p.hair_ = std::move(hair_pipe);
     p.composite_ = std::move(comp_pipe);
@@ -131,41 +128,51 @@ void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
     timer.end(cmd);
 }
 
-void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                             const std::vector<const DrawList*>& lists, uint32_t mode) {
-    FF_CHECK(lists.size() >= lights);
+void ShadowPass::dispatch_hair(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t map_mode,
+                               float thin_px) {
+    const DrawList& l = scene.full;
+    const uint32_t groups = std::min<uint32_t>((l.capacity_strands + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
+    for (uint32_t i = 0; i < lights; ++i) {
+        hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
+                         {&l.strands}});
+        struct {
+            uint32_t light, strands, mode, res;
+            float thin_px;
+        } push{i, l.capacity_strands, map_mode, hair_res, thin_px};
+        hair_.push(cmd, push);
+        vkCmdDispatch(cmd, groups, 1, 1);
+    }
+}
+
+void ShadowPass::record_hair_depth(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame,
+                                   const GpuScene& scene, uint32_t mode, float thin_px) {
     FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
-    const bool draw = mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0;
-    const uint32_t groups = std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
-    // The binary composite's hair map is at the hairless map's resolution; deep opacity draws its
-    // nearest depths per tile, then the layers at full hair resolution.
-    const uint32_t tile = mode == FF_HAIR_SHADOWS_DOM ? dom_tile : 1u;
-    auto dispatch_all = [&](uint32_t map_mode) {
-        for (uint32_t i = 0; i < lights; ++i) {
-            const DrawList& l = *lists[i];
-            hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
-                             {&l.strands}});
-            uint32_t push[4] = {i, l.capacity_strands, map_mode,
-                                map_mode == FF_HAIR_MAP_DEPTH ? hair_res / tile : hair_res};
-            hair_.push(cmd, push, sizeof(push));
-            vkCmdDispatch(cmd, groups, 1, 1);
-        }
-    };
     timer.begin(cmd, "shadow.hair");
     vkCmdFillBuffer(cmd, hair_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
     if (dom_layers > 0) vkCmdFillBuffer(cmd, opacity.handle, 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cmd);  // the clears land before the atomic writes
-    if (draw) {
-        dispatch_all(FF_HAIR_MAP_DEPTH);
+    // The binary composite's hair map (at the hairless map's resolution), or the deep-opacity
+    // records' nearest depths.
+    if (mode != FF_HAIR_SHADOWS_NONE && scene.segment_count > 0) {
+        dispatch_hair(cmd, frame, scene, mode == FF_HAIR_SHADOWS_DOM ? FF_HAIR_MAP_DOM_NEAREST : FF_HAIR_MAP_DEPTH,
+                      mode == FF_HAIR_SHADOWS_DOM ? thin_px : 0.0f);
         vk::barrier(cmd);  // the opacity layers are counted from the finished nearest depths
     }
     timer.end(cmd);
-    if (draw && mode == FF_HAIR_SHADOWS_DOM) {
-        timer.begin(cmd, "shadow.opacity");
-        dispatch_all(FF_HAIR_MAP_OPACITY);
-        vk::barrier(cmd);  // surfaces and strands read the layers
-        timer.end(cmd);
+}
+
+void ShadowPass::record_hair_opacity(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame,
+                                     const GpuScene& scene, float thin_px) {
+    FF_CHECK(dom_layers > 0);
+    timer.begin(cmd, "shadow.opacity");
+    if (scene.segment_count > 0) {
+        dispatch_hair(cmd, frame, scene, FF_HAIR_MAP_OPACITY, thin_px);
+        vk::barrier(cmd);  // the composite pass sums the layers
     }
+    timer.end(cmd);
+}
+
+void ShadowPass::record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_t mode) {
     timer.begin(cmd, "shadow.composite");
     if (mode != FF_HAIR_SHADOWS_BINARY) {
         VkBufferCopy all{0, 0, mesh_depth.size};
@@ -174,8 +181,7 @@ void ShadowPass::record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
     if (mode != FF_HAIR_SHADOWS_NONE) {
         // Binary: the min of both maps. Deep opacity: the layers' running sums.
         const uint32_t plane = mode == FF_HAIR_SHADOWS_DOM ? hair_res * hair_res : res * res;
-        uint32_t push[6] = {plane * lights, mode, dom_layers, plane, mode == FF_HAIR_SHADOWS_DOM ? hair_res : res,
-                            uint32_t(std::countr_zero(dom_tile))};
+        uint32_t push[3] = {plane * lights, mode, dom_layers};
         composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}, {&opacity}});
         composite_.push(cmd, push, sizeof(push));
         vkCmdDispatch(cmd, std::min<uint32_t>((push[0] + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);

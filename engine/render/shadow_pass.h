@@ -11,29 +11,39 @@ namespace ff {
 class ShadowPass {
 public:
     // res: the hairless and composite maps; hair_res: the hair maps (must equal res without deep
-    // opacity maps). dom_layers > 0 also allocates deep opacity maps with that many layers.
-    // dom_tile: deep opacity keeps the nearest hair depth per dom_tile x dom_tile hair texels.
+    // opacity maps). dom_layers > 0 allocates deep opacity maps with that many layers instead of
+    // the hair depth map (their records hold the nearest hair depths).
     static Result<ShadowPass> create(vk::Context& ctx, uint32_t res, uint32_t hair_res, uint32_t lights,
-                                     uint32_t dom_layers, uint32_t dom_tile = 1);
+                                     uint32_t dom_layers);
 
     // Hairless depth maps; only needed again when the meshes or lights change.
     void record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene);
-    // Hair depth maps, deep opacity maps (mode FF_HAIR_SHADOWS_DOM) and the composite buffer. The
-    // composite holds hair only in the binary mode; otherwise it is the hairless map (with deep
-    // opacity maps the hair's shadow is the separate transmittance).
-    // lists[i]: light i's draw list (full detail, or the level-of-detail pass's).
-    void record_hair(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                     const std::vector<const DrawList*>& lists, uint32_t mode);
+    // The hair's part, in three steps (each its own pass in --stats), every strand drawn; thin_px > 0
+    // thins the deep opacity maps' light views stochastically at that width in texels (thinning.glsl):
+    //  record_hair_depth: the hair depth maps (nearest hair per texel); with mode
+    //    FF_HAIR_SHADOWS_NONE they are only cleared;
+    //  record_hair_opacity: the deep opacity layers, counted from those depths (FF_HAIR_SHADOWS_DOM);
+    //  record_composite: the composite buffer, which holds hair only in the binary mode (otherwise
+    //    it is the hairless map: deep opacity's hair shadow is the separate transmittance), and the
+    //    deep-opacity records' nearest depths and running sums.
+    void record_hair_depth(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
+                           uint32_t mode, float thin_px);
+    void record_hair_opacity(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
+                             float thin_px);
+    void record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_t mode);
 
     vk::Buffer mesh_depth, hair_depth, composite;
     vk::Buffer opacity;  // deep opacity maps: [light][texel] records (ff_shared.h FF_DOM_RECORD)
-    uint32_t res = 0, hair_res = 0, lights = 0, dom_layers = 0, dom_tile = 1;
+    uint32_t res = 0, hair_res = 0, lights = 0, dom_layers = 0;
 
 private:
+    // One dispatch per light of shadow_hair.comp in map_mode (FF_HAIR_MAP_*).
+    void dispatch_hair(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t map_mode,
+                       float thin_px);
+
     vk::Context* ctx_ = nullptr;
     vk::Image depth_image_;
     vk::Pipeline mesh_, hair_, composite_;
-    uint32_t mode_ = 0;
 };
 
 }  // namespace ff

@@ -37,14 +37,20 @@ using uint = uint32_t;
 #define FF_LOD_MAX_SEGMENT_PX 8.0
 #define FF_DOM_MAX_LAYERS 16
 #define FF_DOM_SCALE 4096.0  // fixed-point scale of stored optical depth
-// Deep opacity maps: per light and texel one record of (layers + 1) uints: the nearest hair depth
-// (float bits, copied in by the composite pass), then the layers (optical depth, per layer while
-// they are drawn, running sums after the composite pass). One record per texel keeps a lookup's reads
-// in one or two cache lines.
+// A strand point whose deep-opacity transmittance is below this is taken as unlit by that light
+// (and the meshes' shadow lookup skipped): a thousandth of its light.
+#define FF_DOM_DARK (1.0 / 1024.0)
+// Deep opacity maps: per light and texel one record of (layers + 1) uints: the nearest hair depth,
+// then the layers (optical depth in fixed point). While the maps are drawn the depth is kept as the
+// complement of its float bits (so that the cleared record, all zeros, is "no hair" and atomicMax
+// finds the nearest) and the layers per layer; the composite pass turns the depth into float bits
+// (FF_SHADOW_EMPTY where no hair) and the layers into running sums. One record per texel keeps a
+// walk's and a lookup's reads in one or two cache lines.
 #define FF_DOM_RECORD(layers) ((layers) + 1u)
 // What the hair pass of the shadow buffers writes.
-#define FF_HAIR_MAP_DEPTH 0u
-#define FF_HAIR_MAP_OPACITY 1u
+#define FF_HAIR_MAP_DEPTH 0u        // the binary composite's hair depth map
+#define FF_HAIR_MAP_DOM_NEAREST 1u  // the deep-opacity records' nearest depths
+#define FF_HAIR_MAP_OPACITY 2u      // the deep-opacity layers
 
 // Surface paths.
 #define FF_SURFACES_BVH 0u
@@ -99,7 +105,7 @@ FF_STRUCT(GpuFrame) {
     vec4 bias;        // x = mesh normal offset (texels), y = mesh depth bias (texels), z = hair bias (texels),
                       // w = hair bias in the deep opacity maps (their texels)
     uvec4 shadow_mode; // x = hair shadows (FF_HAIR_SHADOWS_*), y = deep-opacity layers, z = deep-opacity
-                       // filter kernel (texels per side), w = log2 of the deep-opacity nearest-depth tile (texels per side)
+                       // filter kernel (texels per side), w unused
     GpuLight lights[FF_MAX_LIGHTS];
 };
 

@@ -23,13 +23,17 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
         float slope = min(ctl / sqrt(max(1.0 - ctl * ctl, 1e-4)), 8.0);
         float reach = 0.5 * float(frame.counts.z) + 1.0;
         float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
-        float s = shadow_pcf(L, p, bias, frame.counts.z);
-        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0) {
-            // The deep opacity maps' own constant bias (their texels are finer) and their kernel's reach.
+        float s = 1.0;
+        if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM) {
+            // The deep opacity maps' own constant bias (their texels are finer) and their kernel's
+            // reach. Looked up first: inside dense hair the light is gone (below FF_DOM_DARK) and
+            // the meshes' lookup is skipped.
             uint kd = frame.shadow_mode.z;
             float hair_bias = (frame.bias.w + slope * (0.5 * float(kd) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
-            s *= dom_transmittance(L, i, p, hair_bias, kd);
+            s = dom_transmittance(L, i, p, hair_bias, kd);
+            if (s < FF_DOM_DARK) continue;
         }
+        s *= shadow_pcf(L, p, bias, frame.counts.z);
         if (s <= 0.0) continue;
         c += s * L.radiance.rgb * kajiya_kay(t, l, e, kd, m.specular.rgb, m.specular.w, m.params.x);
     }

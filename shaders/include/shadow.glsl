@@ -34,13 +34,24 @@ float hair_texel_size(GpuLight L, float z) { return light_texel_size(L, z) * L.h
 float dom_spacing(GpuLight L) { return max(L.depth.w, 1e-7); }
 float dom_growth(GpuLight L) { return max(uintBitsToFloat(L.shadow.z), 1.0); }
 
-// With deep opacity maps the nearest hair depth d0 is kept per tile of 2^shift x 2^shift hair
-// texels (shift = frame.shadow_mode.w): a coarser map is faster to draw, and layers counted from any
-// depth in front of the hair stay consistent between drawing and lookup. The index of hair texel
-// `t` of light li (res: the layers' resolution, a multiple of the tile).
-uint dom_nearest_index(uint li, uint res, uint shift, uvec2 t) {
-    uint nres = res >> shift;
-    return li * nres * nres + (t.y >> shift) * nres + (t.x >> shift);
+// Optical depth and transmittance for the deep opacity maps: the walk takes a logarithm per texel
+// and a lookup an exponential per tap, and lavapipe's log() alone cost a quarter of the walk. Both
+// from the float's exponent bits and a polynomial in the mantissa (least-squares fits, pinned at the
+// ends of the octave so that they are continuous and monotonic); tests/gpu/test_shaders.cpp
+// checks them against log and exp.
+// -ln(x) for x in [2^-126, 1], within 1e-4 (exactly 0 at x = 1).
+float fast_neg_log(float x) {
+    uint b = floatBitsToUint(x);
+    float t = uintBitsToFloat((b & 0x007fffffu) | 0x3f800000u) - 1.0;  // x = 2^e (1 + t)
+    float ln_1t = t * (0.99724864 + t * (-0.46980379 + t * (0.22263083 + t * -0.05692849)));
+    return -(float(int(b >> 23) - 127) * 0.69314718 + ln_1t);
+}
+// exp(-y) for y >= 0, within a relative 1.1e-4 (exactly 1 at y = 0); 2^-126 for y beyond ~87.
+float fast_exp_neg(float y) {
+    float x = max(-y * 1.44269504, -126.0);
+    float e = floor(x), f = x - e;  // exp(-y) = 2^e 2^f
+    float p = 1.0 + f * (0.69542441 + f * (0.22630749 + f * 0.0782681));
+    return uintBitsToFloat(uint(int(e) + 127) << 23) * p;
 }
 
 // The layer holding depth x (units of s, x >= 0), its start and thickness (units of s); `layers`
@@ -159,7 +170,7 @@ float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
                     float before = l > 0u ? float(dom_word(rec + l)) : 0.0;
                     sigma = before + clamp((x - start) / thick, 0.0, 1.0) * (float(dom_word(rec + 1u + l)) - before);
                 }
-                t = exp(-sigma / FF_DOM_SCALE);
+                t = fast_exp_neg(sigma / FF_DOM_SCALE);
             }
             trans += t * wy * pcf_weight(i, k, ax);
         }

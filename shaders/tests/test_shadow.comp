@@ -11,7 +11,8 @@ layout(set = 0, binding = 2, std430) readonly buffer Cases { vec4 cases[]; };
 layout(set = 0, binding = 3, std430) writeonly buffer Results { vec4 results[]; };
 layout(push_constant) uniform Push {
     uint count;
-    uint mode;  // 0: light_project; 1: pcf_weights_1d + pcf_weight; 2: shadow_pcf with lights[0]
+    uint mode;  // 0: light_project; 1: pcf_weights_1d + pcf_weight; 2: shadow_pcf with lights[0];
+                // 3: fast_neg_log and fast_exp_neg
     uint k;     // mode 2: kernel size
 } pc;
 
@@ -40,6 +41,9 @@ void main() {
         results[3u * i] = vec4(float(first), f, sum / float(k), 0.0);
         results[3u * i + 1u] = vec4(w[0], w[1], w[2], w[3]);
         results[3u * i + 2u] = vec4(w[4], w[5], w[6], w[7]);
+    } else if (pc.mode == 3u) {
+        // (x, y): -ln(x), exp(-y)
+        results[i] = vec4(fast_neg_log(c.x), fast_exp_neg(c.y), 0.0, 0.0);
     } else {
         // (point, bias)
         results[i] = vec4(shadow_pcf(lights[0], c.xyz, c.w, pc.k), 0.0, 0.0, 0.0);

@@ -259,7 +259,6 @@ TEST_F(Cli, UnknownOption) { expect_rejected("--frobnicate", {"--frobnicate"}); 
 
 // Deep-opacity settings out of range: one line naming the setting, no output.
 TEST_F(Cli, BadDeepOpacitySettings) {
-    expect_rejected("--hair-shadows dom --dom-tile 3", {"dom-tile"});
     expect_rejected("--hair-shadows dom --dom-res 99999", {"dom-res"});
     expect_rejected("--hair-shadows dom --dom-pcf 40", {"dom-pcf"});
     expect_rejected("--hair-shadows dom --dom-growth 0.5", {"--dom-growth"});

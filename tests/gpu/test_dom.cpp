@@ -5,6 +5,7 @@
 // direct term of a ground pixel is albedo * L * cos(45) times the lit fraction S, so the hairless
 // render gives the lit value of every pixel and S = value / lit.
 #include <cmath>
+#include <random>
 
 #include "builders.h"
 #include "render/frame_constants.h"
@@ -109,6 +110,56 @@ TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Widths, DomThinShadow, ::testing::Values(0.1f, 0.3f, 1.0f, 2.0f));
+
+// Level of detail thins the light views of the deep opacity maps (stochastically, widening the
+// strands kept) in their walk: the mean transmittance behind a band of random strands 0.1 texels
+// wide (f = 0.4 of them kept at --lod-px 0.25, each 2.5 times as wide) stays within 0.05 of the
+// unthinned maps'. Kept strands that were not widened would transmit about 0.2 more. The strands
+// (4800, each 2 units long) are outside the camera's view, which sees only the ground.
+class DomThinning : public GpuTest {};
+
+TEST_F(DomThinning, KeepsMeanTransmittance) {
+    const uint32_t W = 128, H = 96, res = 256;
+    const float unit = 0.125f;  // the view: 16 x 12 world units
+    DomScene d(W, H, unit, 60.0f);
+    const float h = 10.0f, zs = -10.0f;  // shadows shift 10 units toward +z: the band lands on z in [-4, 4]
+    // Short strands at random places, so that the kept ones are spread over every texel.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> along(-11.0f, 11.0f), offset(-4.0f, 4.0f);
+    for (int i = 0; i < 4800; ++i) {
+        const float x = along(rng), z = zs + offset(rng);
+        d.b.strand(line({x - 1.0f, h, z}, {x + 1.0f, h, z}, 2), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
+    }
+    RenderSettings full = dom_settings(res);
+    full.dom_spacing = 0.0f;  // default layers
+    const float thickness = 0.1f * d.hair_texel(full);
+    for (auto& t : d.b.g.strands.thickness) t = thickness;
+    RenderSettings thinned = full;
+    thinned.lod = true;
+    thinned.lod_px = 0.25f;
+    RenderSettings none = full;
+    none.hair_shadows = false;
+    FrameImage lit = render(d.scene, d.b.g, none);
+    FrameImage a = render(d.scene, d.b.g, full);
+    FrameImage b = render(d.scene, d.b.g, thinned);
+    ASSERT_FALSE(a.rgba.empty() || b.rgba.empty());
+    // Ground rows with z in [-3, 3], away from the band's edges; columns away from the view's edges.
+    auto mean_s = [&](const FrameImage& img) {
+        double sum = 0.0;
+        int count = 0;
+        for (int y = int(H) / 2 - 24; y < int(H) / 2 + 24; ++y)
+            for (int x = 16; x < int(W) - 16; ++x) {
+                sum += img.rgba[y * W + x].g / lit.rgba[y * W + x].g;
+                ++count;
+            }
+        return sum / count;
+    };
+    const double s_full = mean_s(a), s_thin = mean_s(b);
+    EXPECT_GT(s_full, 0.3);
+    EXPECT_LT(s_full, 0.85);
+    EXPECT_NEAR(s_thin, s_full, 0.05) << "thinned light views: mean transmittance " << s_thin << ", full " << s_full;
+    if (HasFailure()) std::printf("images in %s\n", dump_images("DomThinning", b, &a).c_str());
+}
 
 // N sheets of opacity a between the light and the ground: the ground behind all of them receives
 // (1 - a)^N of the light (within 3%, the coverage quantization at the sheets' edges being away

@@ -79,7 +79,7 @@ TEST_F(LodSubset, FartherKeepsSubsetOfNearer) {
         auto r = Renderer::create(context(), s, b.g, on);
         ASSERT_TRUE(r) << r.error().message;
         ASSERT_TRUE((*r)->render());
-        kept.push_back((*r)->drawn_strands(0));
+        kept.push_back((*r)->drawn_strands());
     }
     for (size_t i = 1; i < kept.size(); ++i) {
         EXPECT_LT(kept[i].size(), kept[i - 1].size()) << "farther views must keep fewer strands";

@@ -673,6 +673,43 @@ TEST_F(ShaderShadow, PcfWeights) {
     EXPECT_EQ(bad.count(), 0u) << bad.report();
 }
 
+// The deep opacity maps' logarithm and exponential (shadow.glsl) against the C library's: -ln(x)
+// within 1e-4 on [1e-4, 1] and exactly 0 at 1; exp(-y) within a relative 1.2e-4 on [0, 80], exactly 1
+// at 0, in [0, 1], and neither increasing where its argument grows (the transmittance a lookup
+// reads must fall with depth). Across octave boundaries too: x and y sampled densely and at powers
+// of two.
+TEST_F(ShaderShadow, FastLogAndExp) {
+    std::vector<glm::vec4> cases;
+    for (int i = 0; i <= 20000; ++i) {
+        const float t = float(i) / 20000.0f;
+        cases.push_back({std::pow(10.0f, -4.0f * t), 80.0f * t * t, 0, 0});
+    }
+    for (int e = 0; e <= 13; ++e) {
+        const float x = std::ldexp(1.0f, -e);
+        cases.push_back({x, float(e) * 0.6931472f, 0, 0});
+        cases.push_back({std::nextafter(x, 0.0f), std::nextafter(float(e) * 0.6931472f, 100.0f), 0, 0});
+    }
+    const uint32_t n = uint32_t(cases.size());
+    vk::Buffer lights = gpu_output<gpu::GpuLight>(1), map = gpu_output<float>(1), in = gpu_array(cases),
+               out = gpu_output<glm::vec4>(n);
+    ASSERT_TRUE(run_shader("test_shadow.comp", {n, 3}, lights, map, in, out));
+    const std::vector<glm::vec4> gpu = read_back<glm::vec4>(out, n);
+    Mismatches bad("fast log/exp");
+    for (uint32_t i = 0; i < n; ++i) {
+        const double x = cases[i].x, y = cases[i].y;
+        if (std::abs(gpu[i].x + std::log(x)) > 1e-4)
+            bad.add() << "-ln(" << x << "): gpu " << gpu[i].x << ", expected " << -std::log(x);
+        const double e = std::exp(-y);
+        if (std::abs(gpu[i].y - e) > 1.2e-4 * e || gpu[i].y < 0.0f || gpu[i].y > 1.0f)
+            bad.add() << "exp(-" << y << "): gpu " << gpu[i].y << ", expected " << e;
+    }
+    if (gpu[0].x != 0.0f || gpu[0].y != 1.0f)
+        bad.add() << "-ln(1) = " << gpu[0].x << " and exp(-0) = " << gpu[0].y << ", expected exactly 0 and 1";
+    for (uint32_t i = 1; i <= 20000; ++i)  // the dense cases: y increasing
+        if (gpu[i].y > gpu[i - 1].y) bad.add() << "exp(-y) rises from y " << cases[i - 1].y << " to " << cases[i].y;
+    EXPECT_EQ(bad.count(), 0u) << bad.report();
+}
+
 // A light whose map coordinates are trivial: u = x, v = y, normalized depth = z, map `res` x `res` stored
 // after one unused map (so the shadow.x offset is exercised).
 gpu::GpuLight unit_light(uint32_t res) {
