@@ -239,11 +239,12 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         const uint32_t hair_mode = !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
                                    : dom                                       ? FF_HAIR_SHADOWS_DOM
                                                                                : FF_HAIR_SHADOWS_BINARY;
-        steps.push_back({"shadow.hair", [&, hair_mode](VkCommandBuffer cmd) {
+        // (The steps run after this block: its locals are captured by value.)
+        steps.push_back({"shadow.hair", [&, hair_mode, thin_px](VkCommandBuffer cmd) {
                              shadow_.record_hair_depth(cmd, timer_, frame_, *gpu_, hair_mode, thin_px);
                          }});
         if (hair_mode == FF_HAIR_SHADOWS_DOM)
-            steps.push_back({"shadow.opacity", [&](VkCommandBuffer cmd) {
+            steps.push_back({"shadow.opacity", [&, thin_px](VkCommandBuffer cmd) {
                                  shadow_.record_hair_opacity(cmd, timer_, frame_, *gpu_, thin_px);
                              }});
         steps.push_back({"shadow.composite", [&, hair_mode](VkCommandBuffer cmd) {
