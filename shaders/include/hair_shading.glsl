@@ -28,9 +28,9 @@ vec3 shade_hair(vec3 p, vec3 t, vec3 kd, GpuHairMaterial m) {
             // The deep opacity maps' own constant bias (their texels are finer) and their kernel's
             // reach. Looked up first: inside dense hair the light is gone (below FF_DOM_DARK) and
             // the meshes' lookup is skipped.
-            uint kd = frame.shadow_mode.z;
-            float hair_bias = (frame.bias.w + slope * (0.5 * float(kd) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
-            s = dom_transmittance(L, i, p, hair_bias, kd);
+            uint kernel = frame.shadow_mode.z;
+            float hair_bias = (frame.bias.w + slope * (0.5 * float(kernel) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
+            s = dom_transmittance(L, i, p, hair_bias, kernel);
             if (s < FF_DOM_DARK) continue;
         }
         s *= shadow_pcf(L, p, bias, frame.counts.z);
