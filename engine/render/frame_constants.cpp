@@ -112,6 +112,11 @@ float dom_growth_for(float first, float depth, uint32_t layers) {
     return float(0.5 * (lo + hi));
 }
 
+uint32_t hair_shadows_code(const RenderSettings& s) {
+    if (!s.hair_shadows) return FF_HAIR_SHADOWS_NONE;
+    return s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM : FF_HAIR_SHADOWS_BINARY;
+}
+
 gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds& hair_bounds, const RenderSettings& s,
                          uint32_t surface_path) {
     gpu::GpuFrame f{};
@@ -121,9 +126,7 @@ gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds&
     uint32_t n = uint32_t(std::min<size_t>(scene.lights.size(), FF_MAX_LIGHTS));
     f.counts = glm::uvec4(n, surface_path, std::max(s.pcf, 1u), std::max(s.surface_spp, 1u));
     f.bias = glm::vec4(s.mesh_normal_offset, s.mesh_depth_bias, s.hair_depth_bias, s.dom_depth_bias);
-    uint32_t mode = !s.hair_shadows ? FF_HAIR_SHADOWS_NONE
-                    : s.hair_shadow_mode == HairShadowMode::dom ? FF_HAIR_SHADOWS_DOM
-                                                                : FF_HAIR_SHADOWS_BINARY;
+    const uint32_t mode = hair_shadows_code(s);
     f.shadow_mode = glm::uvec4(mode, std::clamp<uint32_t>(s.dom_layers, 1, FF_DOM_MAX_LAYERS), std::max(s.dom_pcf, 1u), 0u);
     for (uint32_t i = 0; i < n; ++i) {
         f.lights[i] = make_light(scene.lights[i], bounds, s.shadow_res, i * s.shadow_res * s.shadow_res);

@@ -20,6 +20,8 @@ glm::vec4 hair_window(const gpu::GpuLight& g, const Bounds& hair);
 // the one before, span `depth`: first (g^layers - 1) / (g - 1) = depth (g = 1 when uniform layers
 // of `first` already reach it).
 float dom_growth_for(float first, float depth, uint32_t layers);
+// The hair-shadow mode the shaders see (FF_HAIR_SHADOWS_*): none when hair shadows are off.
+uint32_t hair_shadows_code(const RenderSettings& s);
 // hair_bounds: the strands' bounds (sets the deep-opacity layers' default first thickness and growth).
 gpu::GpuFrame make_frame(const Scene& scene, const Bounds& bounds, const Bounds& hair_bounds,
                          const RenderSettings& settings, uint32_t surface_path);

@@ -236,9 +236,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         // stochastically (coverage is what counts there) in their walk. The binary buffer marks a
         // whole texel for any strand, so thinning would change it.
         const float thin_px = lod_ && dom ? settings_.lod_px : 0.0f;
-        const uint32_t hair_mode = !settings_.hair || !settings_.hair_shadows ? FF_HAIR_SHADOWS_NONE
-                                   : dom                                       ? FF_HAIR_SHADOWS_DOM
-                                                                               : FF_HAIR_SHADOWS_BINARY;
+        const uint32_t hair_mode = settings_.hair ? hair_shadows_code(settings_) : FF_HAIR_SHADOWS_NONE;
         // (The steps run after this block: its locals are captured by value.)
         steps.push_back({"shadow.hair", [&, hair_mode, thin_px](VkCommandBuffer cmd) {
                              shadow_.record_hair_depth(cmd, timer_, frame_, *gpu_, hair_mode, thin_px);

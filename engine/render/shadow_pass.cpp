@@ -28,12 +28,9 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
                     std::to_string(bytes >> 20) + " MiB per shadow buffer, over the device's storage buffer limit of " +
                     std::to_string(range >> 20) + " MiB; lower --shadow-res");
     FF_TRY(mesh, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hairless shadow"));
+    // The binary composite's hair map is at shadow_res (checked above). With deep opacity maps the
+    // nearest hair depths are in their records: a placeholder keeps the binding valid.
     const uint64_t hair_bytes = uint64_t(hair_res) * hair_res * std::max(lights, 1u) * sizeof(float);
-    if (hair_bytes > range)
-        return fail("dom-res: " + std::to_string(lights) + " light(s) at " + std::to_string(hair_res) + "^2 need " +
-                    std::to_string(hair_bytes >> 20) + " MiB per hair map, over the device's storage buffer limit of " +
-                    std::to_string(range >> 20) + " MiB; lower --dom-res");
-    // With deep opacity maps the nearest hair depths are in their records: a placeholder keeps the binding valid.
     FF_TRY(hair, vk::Buffer::create(ctx, dom_layers ? 16 : hair_bytes, 0, vk::Memory::gpu, "hair shadow"));
     FF_TRY(comp, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "composite shadow"));
     p.mesh_depth = std::move(mesh);
