@@ -65,7 +65,9 @@ void main() {
         for (uint i = p0; i <= p1; ++i) {
             vec4 q = view_project(points[i].xyz);
             all_front = all_front && q.w > 0.0;
-            float w = points[i].w * q.z;
+            // Its silhouette's width across any direction is at most this (camera_strand_half_width).
+            vec2 off = (q.xy - 0.5 * vec2(frame.camera.size.xy)) * (2.0 * frame.camera.eye.w / float(frame.camera.size.y));
+            float w = points[i].w * q.z * sqrt(1.0 + dot(off, off));
             max_w = max(max_w, w);
             lo = min(lo, q.xy);
             hi = max(hi, q.xy);
@@ -80,8 +82,12 @@ void main() {
         float scale = 1.0;
         bool simplify = all_front && pc.lod_px > 0.0;
         if (simplify) {
-            vec4 root = view_project(points[p0].xyz);
-            float f = thinning_fraction(points[p0].w * root.z, pc.lod_px);
+            // The root's projected width: its silhouette's, across its first segment.
+            vec3 r0 = camera_project(frame.camera, points[p0].xyz), r1 = camera_project(frame.camera, points[p0 + 1u].xyz);
+            vec2 dir = r1.xy - r0.xy;
+            vec2 across = dot(dir, dir) > 0.0 ? normalize(vec2(-dir.y, dir.x)) : vec2(0.0, 1.0);
+            float width = 2.0 * camera_strand_half_width(frame.camera, points[p0].w, r0, across);
+            float f = thinning_fraction(width, pc.lod_px);
             if (thinning_key(strand) >= f) {
                 atomicAdd(counters[FF_LOD_THINNED], 1u);
                 drop(k, range);

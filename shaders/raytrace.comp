@@ -1,6 +1,6 @@
 #version 460
 // Reference renderer (seed 13.2, brute force): meshes as triangles and every strand segment as an
-// explicit cylinder (flat end caps at the strand's root and tip), in one BVH. Each pixel's square
+// explicit cone frustum (its two end radii; flat end caps at the strand's root and tip), in one BVH. Each pixel's square
 // is supersampled on a jittered n x n grid; every hit is shaded with exact ray-traced shadows
 // (meshes and hair are opaque occluders; a strand's own segment and its neighbours do not shadow
 // it, as in the blending method) and the same shading functions. A strand with opacity < 1 is hit
@@ -39,9 +39,18 @@ layout(push_constant) uniform Push {
 uint g_skip_strand = 0xffffffffu;
 uint g_skip_segment = 0u;
 
-// Ray against segment s's cylinder (radius from the mean diameter of its ends). Returns (t, u, 0):
-// u in [0, 1] along the axis. Flat caps close the strand at its root and tip only; interior ends are
-// open, where the neighbouring segment continues the strand.
+// Ray against segment s: a cone frustum from radius r0 at point a to r1 at point b (half the
+// diameters; a cylinder when they are equal). Returns (t, u, 0): u in [0, 1] along the axis. Flat
+// caps close the strand at its root and tip only; interior ends are open, where the neighbouring
+// segment continues the strand.
+//
+// Precision: a strand is ~1e-4 of its distance wide. Solving the quadric with the origin at the eye
+// subtracts r^2 (~1e-6 at 10 units for a quarter pixel) from |o - axis|^2 (~100), below the float
+// spacing there: the hit/miss decision becomes rounding noise that widens thin strands (it made 0.25 px
+// strands 1.4x too wide). So the origin is first moved along the ray to its closest approach to the
+// axis line; every term of the quadratic is then of the size of the strand itself, and the only
+// rounding left is that of the moved origin, a positional jitter of a few float spacings of the
+// distance (unbiased, ~1% of a 0.02 px strand's width at most).
 vec3 segment_hit(uint s, vec3 o, vec3 d) {
     uvec2 seg = segments[s];
     if ((seg.y & FF_SEG_STRAND_MASK) == g_skip_strand && s + 1u >= g_skip_segment && s <= g_skip_segment + 1u)
@@ -51,36 +60,49 @@ vec3 segment_hit(uint s, vec3 o, vec3 d) {
     float len = length(ax);
     if (!(len > 0.0)) return vec3(-1.0);
     ax /= len;
-    float r = 0.25 * (a.w + b.w);
+    float r0 = 0.5 * a.w, r1 = 0.5 * b.w;
+    float k = (r1 - r0) / len;  // radius slope along the axis
     vec3 oc = o - a.xyz;
-    float od = dot(oc, ax), dd = dot(d, ax);
-    vec3 op = oc - od * ax, dp = d - dd * ax;
-    float A = dot(dp, dp), B = dot(op, dp), C = dot(op, op) - r * r;
+    float dd = dot(d, ax);
+    vec3 dp = d - dd * ax;
+    float dp2 = dot(dp, dp);  // sin^2 of the angle between ray and axis (d is unit)
+    // Shift: the closest approach of the two lines, or for a ray along the axis the point nearest
+    // the segment's middle.
+    float tc = dp2 > 1e-12 ? -dot(oc - dot(oc, ax) * ax, dp) / dp2 : dot(0.5 * len * ax - oc, d);
+    vec3 q = oc + tc * d;
+    float qd = dot(q, ax);
+    vec3 qp = q - qd * ax;
     float best = -1.0, bu = 0.0;
+    // Side: |qp + t dp| = r0 + k (qd + t dd), t measured from the shifted origin. A <= 0 only for a
+    // ray within atan(k) of the axis: then the caps (or the neighbouring segments) are what it hits.
+    float R = r0 + k * qd;
+    float A = dp2 - k * k * dd * dd;
+    float B = dot(qp, dp) - k * dd * R;
+    float C = dot(qp, qp) - R * R;
     float disc = B * B - A * C;
     if (A > 0.0 && disc >= 0.0) {
         float t = (-B - sqrt(disc)) / A;
-        float ax_t = od + t * dd;
-        if (t > 0.0 && ax_t >= 0.0 && ax_t <= len) {
-            best = t;
+        float ax_t = qd + t * dd;
+        if (tc + t > 0.0 && ax_t >= 0.0 && ax_t <= len) {
+            best = tc + t;
             bu = ax_t / len;
         }
     }
-    // End caps (discs) where the strand ends.
+    // End caps (discs) where the strand ends, also solved from the shifted origin.
     if (abs(dd) > 0.0) {
         if ((seg.y & FF_SEG_ROOT) != 0u) {
-            float t = -od / dd;
-            vec3 q = oc + t * d;
-            if (t > 0.0 && (best < 0.0 || t < best) && dot(q, q) <= r * r) {
-                best = t;
+            float t = -qd / dd;
+            vec3 p = q + t * d;
+            if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r0 * r0) {
+                best = tc + t;
                 bu = 0.0;
             }
         }
         if ((seg.y & FF_SEG_TIP) != 0u) {
-            float t = (len - od) / dd;
-            vec3 q = oc + t * d - len * ax;
-            if (t > 0.0 && (best < 0.0 || t < best) && dot(q, q) <= r * r) {
-                best = t;
+            float t = (len - qd) / dd;
+            vec3 p = q + t * d - len * ax;
+            if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r1 * r1) {
+                best = tc + t;
                 bu = 1.0;
             }
         }

@@ -41,21 +41,32 @@ vec2 screen_dir(vec2 a, vec2 b, vec2 fallback) {
     return l > 1e-7 ? d / l : fallback;
 }
 
-// Joint edge between screen directions din and dout: unit normal (on dout's left) and half length.
-void joint(vec2 din, vec2 dout, float h, out vec2 n, out float m) {
+// Joint edge at screen point s between screen directions din and dout: unit normal (on dout's left) and
+// half length, for a strand of the given diameter there (its exact silhouette half width across the
+// edge's normal, camera.glsl). Both segments meeting at a joint compute it from the same inputs, so they
+// build a bit-identical shared edge.
+void joint(vec2 din, vec2 dout, float diameter, vec3 s, out vec2 n, out float m) {
     vec2 bis = din + dout;
     float bl = length(bis);
     if (bl < 1e-4) {  // folds back on itself: a plain butt edge
         n = vec2(-dout.y, dout.x);
-        m = h;
+        m = camera_strand_half_width(frame.camera, diameter, s, n);
         return;
     }
     bis /= bl;
     n = vec2(-bis.y, bis.x);
-    // cos of half the turn angle; the same expression on both sides of the joint, so the two
-    // segments build a bit-identical shared edge. Mitres are limited to 4 half widths.
+    // cos of half the turn angle. Mitres are limited to 4 half widths.
     float c = sqrt(max(0.5 * (1.0 + dot(din, dout)), 0.0));
-    m = h / max(c, 0.25);
+    m = camera_strand_half_width(frame.camera, diameter, s, n) / max(c, 0.25);
+}
+
+// Semi-axis along the segment of the image of a flat end disc (radius r, normal t) at p, pixels.
+float end_cap_extent(GpuCamera cam, vec3 p, float r, vec3 t) {
+    vec3 w = p - cam.eye.xyz;
+    float wt = dot(w, t);
+    float across = length(w - wt * t);
+    if (!(across > 0.0)) return r * camera_pixels_per_unit(cam, max(dot(w, cam.forward.xyz), NEAR));  // end-on
+    return r * abs(wt) / across * length(camera_jacobian(cam, p, t));
 }
 
 void draw_segment(uint s) {
@@ -83,17 +94,22 @@ void draw_segment(uint s) {
     if (!root) sp = camera_project(cam, points[ip].xyz);
     if (!tip) sn = camera_project(cam, points[in_].xyz);
 
-    float h0 = 0.5 * P0.w * camera_pixels_per_unit(cam, s0.z);
-    float h1 = 0.5 * P1.w * camera_pixels_per_unit(cam, s1.z);
     vec2 a = screen_dir(s0.xy, s1.xy, vec2(1.0, 0.0));
     vec2 perp = vec2(-a.y, a.x);
+    // The silhouette's exact half widths across the segment (camera.glsl); interior joints take theirs
+    // across the mitre.
+    float h0 = camera_strand_half_width(cam, P0.w, s0, perp);
+    float h1 = camera_strand_half_width(cam, P1.w, s1, perp);
     vec2 n0 = perp, n1 = perp;
     float m0 = h0, m1 = h1;
-    if (!root && sp.z > NEAR) joint(screen_dir(sp.xy, s0.xy, a), a, h0, n0, m0);
-    if (!tip && sn.z > NEAR) joint(a, screen_dir(s1.xy, sn.xy, a), h1, n1, m1);
-    // End caps: the projected half-ellipse of the cylinder's end.
-    float cap0 = root ? h0 * abs(dot(t, normalize(P0.xyz - cam.eye.xyz))) : 0.0;
-    float cap1 = tip ? h1 * abs(dot(t, normalize(P1.xyz - cam.eye.xyz))) : 0.0;
+    if (!root && sp.z > NEAR) joint(screen_dir(sp.xy, s0.xy, a), a, P0.w, s0, n0, m0);
+    if (!tip && sn.z > NEAR) joint(a, screen_dir(s1.xy, sn.xy, a), P1.w, s1, n1, m1);
+    // End caps: the image of the flat end disc, a half-ellipse on the end edge. Its semi-axis along
+    // the segment is the image of the disc's radius toward the eye (u: the unit vector across the axis
+    // in the plane of the axis and the eye), r |J u| = r |t . w| / |w - (t . w) t| |J t| (J: the
+    // projection's Jacobian; J w = 0 for w along the view ray).
+    float cap0 = root ? end_cap_extent(cam, P0.xyz, 0.5 * P0.w, t) : 0.0;
+    float cap1 = tip ? end_cap_extent(cam, P1.xyz, 0.5 * P1.w, t) : 0.0;
     Footprint f = segment_footprint(s0.xy, s1.xy, n0, m0, n1, m1, h0, h1, cap0, cap1);
 
     vec2 lo, hi;

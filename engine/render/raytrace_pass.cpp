@@ -14,13 +14,13 @@ Result<RaytracePass> RaytracePass::create(vk::Context& ctx, const GpuScene& scen
     p.width = width;
     p.height = height;
     // Primitives: the triangles as they are, then one "triangle" per segment whose bounding box is
-    // the segment's cylinder box (the builder only looks at primitive bounds and centroids).
+    // the box of the segment's cone frustum (its larger end radius all along) (the builder only looks at primitive bounds and centroids).
     auto t0 = std::chrono::steady_clock::now();
     std::vector<glm::vec3> soup = scene.cpu_triangles;
     soup.reserve(soup.size() + scene.cpu_segments.size() * 3);
     for (const glm::uvec2& seg : scene.cpu_segments) {
         glm::vec4 a = scene.cpu_points[seg.x], b = scene.cpu_points[seg.x + 1];
-        float r = 0.25f * (a.w + b.w);
+        float r = 0.5f * std::max(a.w, b.w);
         glm::vec3 lo = glm::min(glm::vec3(a), glm::vec3(b)) - r, hi = glm::max(glm::vec3(a), glm::vec3(b)) + r;
         soup.push_back(lo);
         soup.push_back(hi);

@@ -23,4 +23,29 @@ vec3 camera_project(GpuCamera cam, vec3 p) {
 // Pixels per world unit at view depth z (vertical focal length in pixels / z).
 float camera_pixels_per_unit(GpuCamera cam, float z) { return 0.5 * float(cam.size.y) / (cam.eye.w * z); }
 
+// Half width, in pixels, of the image of a round strand (a cylinder or a thin cone) of diameter `diameter`
+// whose axis crosses screen point s (pixels, view depth s.z), measured along the unit screen direction n
+// across the axis' image: the distance from the axis' image to the images of the two planes through the
+// eye that touch the strand. That is the width at the axis point's depth, widened by
+//   sqrt(1 + (n . (s - centre) / f)^2)  (f: focal length in pixels),
+// i.e. by 1 / cos of the angle between the view axis and the view ray, measured across the strand: the
+// silhouette of a round strand off the view axis is wider than its diameter's image there (2% at 15
+// degrees, 41% at 45). Exact to first order in the strand's angular width (r / distance).
+float camera_strand_half_width(GpuCamera cam, float diameter, vec3 s, vec2 n) {
+    float f = 0.5 * float(cam.size.y) / cam.eye.w;
+    float off = dot(n, s.xy - 0.5 * vec2(cam.size.xy)) / f;
+    return 0.5 * diameter * camera_pixels_per_unit(cam, s.z) * sqrt(1.0 + off * off);
+}
+
+// Screen-space image (pixels) of a small world-space offset `delta` at world point p: the projection's
+// Jacobian at p applied to delta.
+vec2 camera_jacobian(GpuCamera cam, vec3 p, vec3 delta) {
+    vec3 rel = p - cam.eye.xyz;
+    float z = dot(rel, cam.forward.xyz);
+    float f = 0.5 * float(cam.size.y) / cam.eye.w;
+    float x = dot(rel, cam.right.xyz), y = dot(rel, cam.up.xyz);
+    float dx = dot(delta, cam.right.xyz), dy = dot(delta, cam.up.xyz), dz = dot(delta, cam.forward.xyz);
+    return (f / z) * vec2(dx - (x / z) * dz, -(dy - (y / z) * dz));
+}
+
 #endif
