@@ -147,6 +147,42 @@ void add_silhouette_coverage(const Frame& fr, glm::dvec3 a, double ra, glm::dvec
         }
 }
 
+// Exact image area of a capped cone frustum (flat discs at both ends) whose image lies inside the view:
+// the solid is the convex hull of its two end discs and a perspective projection keeps convex hulls, so
+// its image is the convex hull of the two discs' images (each disc's rim sampled at 4096 points: the
+// polygon's area is within 1e-6 of the curve's).
+double capped_area(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb) {
+    const glm::dvec3 t = glm::normalize(b - a);
+    const glm::dvec3 e1 = glm::normalize(glm::cross(t, std::abs(t.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 e2 = glm::cross(t, e1);
+    std::vector<glm::dvec2> pts;
+    const int n = 4096;
+    for (int end = 0; end < 2; ++end)
+        for (int i = 0; i < n; ++i) {
+            const double ph = 2.0 * M_PI * i / n;
+            const glm::dvec3 p = (end == 0 ? a : b) + (end == 0 ? ra : rb) * (std::cos(ph) * e1 + std::sin(ph) * e2);
+            const glm::dvec3 rel = p - fr.eye;
+            const double z = glm::dot(rel, fr.f);
+            const double sx = glm::dot(rel, fr.r) / (z * fr.tan_half * fr.aspect), sy = glm::dot(rel, fr.u) / (z * fr.tan_half);
+            pts.push_back({(sx + 1.0) * 0.5 * fr.w, (1.0 - sy) * 0.5 * fr.h});
+        }
+    // Monotone chain convex hull.
+    std::sort(pts.begin(), pts.end(), [](auto p, auto q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
+    auto cross = [](glm::dvec2 o, glm::dvec2 p, glm::dvec2 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); };
+    std::vector<glm::dvec2> hull(2 * pts.size());
+    size_t k = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
+        hull[k++] = pts[i];
+    }
+    for (size_t i = pts.size() - 1, lo = k + 1; i-- > 0;) {
+        while (k >= lo && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
+        hull[k++] = pts[i];
+    }
+    hull.resize(k - 1);
+    return area(hull);
+}
+
 struct StrandEnds {
     glm::dvec3 a;
     double ra;
@@ -308,6 +344,62 @@ TEST_F(SilhouetteConvergence, PerPixel) {
             }
             prev = rms;
         }
+    }
+}
+
+// Short strands wholly inside the view, flat caps at both ends (a single segment is root and tip), in
+// random directions (some nearly along the view ray, some across it), off the view axis at 60 degrees
+// field of view, cylinders and tapered ones (30% over 20 px): the image's total alpha is the sum of the
+// capped solids' exact image areas (capped_area), within 1% for the blend and for the 64-spp reference.
+// (The blend joins its per-end half widths with straight edges, exact for a cylinder; a cone's true
+// outline is the common tangent of its end discs' images, which touches them off the end edges. That
+// is second order in the taper slope: measured -0.04% at 3 px, -0.4% at 6 px here, -0.85% for a 60% taper
+// over 20 px at 6 px; hair tapers far more slowly per segment.)
+class CappedSilhouette : public GpuTest {};
+
+TEST_F(CappedSilhouette, BlendAndReferenceMatchHullArea) {
+    CameraDesc cam;
+    cam.eye = glm::vec3(0.7f, 1.4f, 3.2f);
+    cam.target = cam.eye + glm::vec3(0.0f, 0.0f, -1.0f);
+    cam.fov_y_deg = 60.0f;
+    cam.width = 400;
+    cam.height = 300;
+    const Frame fr = frame_of(cam);
+    const double f_px = 0.5 * fr.h / fr.tan_half;
+    for (float w : {1.0f, 3.0f, 6.0f}) {
+        GeoBuilder b;
+        b.material(glm::vec3(1.0f));
+        double exact = 0.0;
+        uint32_t rng = 12345u + uint32_t(w * 10.0f);
+        auto rnd = [&] { rng = rng * 1664525u + 1013904223u; return double(rng >> 8) / 16777216.0; };
+        // One strand per 80 x 75 px cell, centred in it, 25 px long on screen at most: no overlaps.
+        for (int cy = 0; cy < 4; ++cy)
+            for (int cx = 0; cx < 5; ++cx) {
+                const double z = 5.0 + 10.0 * rnd();
+                const glm::dvec3 c = fr.point(80.0 * cx + 40.0 + 3.0 * rnd(), 75.0 * cy + 37.5 + 3.0 * rnd(), z);
+                glm::dvec3 dir(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5);
+                if ((cx + cy) % 4 == 0) dir = glm::normalize(c - fr.eye) + 0.3 * dir;  // nearly end-on
+                dir = glm::normalize(dir);
+                const double px = z / f_px;  // world size of a pixel at c
+                const double half_len = 10.0 * px;
+                const double wa = w * px, wb = (cx % 2 == 0) ? wa : 0.7 * wa;
+                const glm::vec3 pts[2] = {glm::vec3(c - half_len * dir), glm::vec3(c + half_len * dir)};
+                b.strand(pts, float(wa), glm::vec3(0.5f), 0.0f, 0);
+                b.g.strands.thickness.back() = float(wb);
+                exact += capped_area(fr, glm::dvec3(pts[0]), 0.5 * double(float(wa)), glm::dvec3(pts[1]), 0.5 * double(float(wb)));
+            }
+        FrameImage blend = render(matte_scene(cam), b.g, test::fast_settings());
+        RenderSettings rs = test::fast_settings();
+        rs.method = Method::raytrace;
+        rs.raytrace_spp = 64;
+        FrameImage ref = render(matte_scene(cam), b.g, rs);
+        ASSERT_FALSE(blend.rgba.empty());
+        ASSERT_FALSE(ref.rgba.empty());
+        const double gb = total_alpha(blend), gr = total_alpha(ref);
+        std::printf("  capped w=%.0f px: exact %.2f, blend %.4f, raytrace %.4f (1/sqrt(hits) %.4f)\n", w, exact, gb / exact,
+                    gr / exact, 1.0 / std::sqrt(64.0 * exact));
+        EXPECT_NEAR(gb / exact, 1.0, 0.01) << "blend, width " << w << " px";
+        EXPECT_NEAR(gr / exact, 1.0, 0.01) << "reference, width " << w << " px";
     }
 }
 
