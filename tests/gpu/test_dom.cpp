@@ -111,6 +111,58 @@ TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
 
 INSTANTIATE_TEST_SUITE_P(Widths, DomThinShadow, ::testing::Values(0.1f, 0.3f, 1.0f, 2.0f));
 
+// The same under a spot light straight above, the strand 37 degrees off its axis (measured across the
+// strand): the light's view is a perspective one, where a round strand's silhouette is wider than its
+// diameter's image by sqrt(1 + slope^2) (1.25 here). The shadow on the ground is the strip between the
+// ground lines of the two planes through the light that touch the strand, computed exactly below; the
+// darkening must integrate to its area (5%, as above): measured 0.970 of it; depositing the diameter's
+// width instead gave 0.776.
+class DomSpotShadow : public GpuTest, public ::testing::WithParamInterface<float> {};
+
+TEST_P(DomSpotShadow, DarkeningIntegratesToSilhouetteShadow) {
+    const float thickness = GetParam();
+    const uint32_t W = 128, H = 96;
+    const float unit = 0.125f;
+    DomScene d(W, H, unit, 60.0f);
+    const glm::vec3 light_pos(0.0f, 6.0f, 0.0f);
+    LightDesc spot;
+    spot.type = LightType::spot;
+    spot.position = light_pos;
+    spot.direction = glm::vec3(0.0f, -1.0f, 0.0f);
+    spot.cone_deg = 70.0f;
+    d.scene.lights = {spot};
+    const float zs = -3.0f, h = 2.0f, half = 14.0f;  // its shadow spans the view's width (x 1.5)
+    d.b.strand(line({-half, h, zs}, {half, h, zs}, 32), thickness, glm::vec3(0.5f), 0.0f, d.mat);
+
+    RenderSettings none = dom_settings(256);
+    none.hair_shadows = false;
+    FrameImage lit = render(d.scene, d.b.g, none);
+    FrameImage dom = render(d.scene, d.b.g, dom_settings(256));
+    ASSERT_FALSE(dom.rgba.empty());
+
+    // Exact shadow: in the plane across the strand (y, z), the tangent lines from the light to the circle
+    // of radius r around (h, zs), met with the ground y = 0.
+    const double r = 0.5 * thickness;
+    const glm::dvec2 L(light_pos.y, light_pos.z), C(h, zs);
+    const glm::dvec2 to = C - L;
+    const double D = glm::length(to), al = std::asin(r / D), ph = std::atan2(to.y, to.x);
+    double zg[2];
+    for (int i = 0; i < 2; ++i) {
+        const double a = ph + (i == 0 ? al : -al);
+        const glm::dvec2 u(std::cos(a), std::sin(a));
+        zg[i] = L.y + (-L.x / u.x) * u.y;
+    }
+    const double expected = std::abs(zg[0] - zg[1]) * double(W) * unit;
+    const int own = int((zs + 0.5f * float(H) * unit) / unit);
+    const double got = darkening(lit, dom, own - 4, own + 5) * double(unit) * unit;
+    std::printf("  spot thickness %.3f: darkening / exact %.4f\n", thickness, got / expected);
+    EXPECT_NEAR(got / expected, 1.0, 0.05) << "thickness " << thickness << ": darkening " << got << ", shadow area "
+                                           << expected;
+    if (HasFailure()) std::printf("images in %s\n", dump_images("DomSpotShadow", dom, &lit).c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Thickness, DomSpotShadow, ::testing::Values(0.01f, 0.03f));
+
 // Level of detail thins the light views of the deep opacity maps (stochastically, widening the
 // strands kept) in their walk: the mean transmittance behind a band of random strands 0.1 texels
 // wide (f = 0.4 of them kept at --lod-px 0.25, each 2.5 times as wide) stays within 0.05 of the
