@@ -8,3 +8,8 @@ find_library(STB_LIBRARY stb REQUIRED)
 add_executable(filiform-view view_main.cpp)
 target_include_directories(filiform-view PRIVATE ${IMGUI_INCLUDE_DIR})
 target_link_libraries(filiform-view PRIVATE ff_engine glfw ${IMGUI_LIBRARY} ${STB_LIBRARY})
+
+# Writes a scene's full-detail geometry, materials, lights and camera for other renderers
+# (tools/mitsuba_check.py): no Vulkan device needed.
+add_executable(filiform-export export_main.cpp)
+target_link_libraries(filiform-export PRIVATE ff_engine)
