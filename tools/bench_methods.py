@@ -226,6 +226,45 @@ def mitsuba_rows(scene, ref, out, flip_metric, spps=(1, 4, 16, 64)):
     return rows
 
 
+def spheres_scene(scale):
+    """A mesh-only check of the two references (tools/mitsuba_check.py --scene spheres): spheres on a plane
+    under a directional and a spot light (its cone's hard edge crosses the plane and a sphere), ambient."""
+    return {
+        "camera": _camera([0.4, 1.3, 3.0], [0, 0.5, 0], 40, scale),
+        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
+        "lights": [
+            {"type": "directional", "direction": [-0.5, -1, -0.3], "color": [1, 1, 1], "intensity": 0.6},
+            {"type": "spot", "position": [1.5, 2.5, 1.5], "direction": [-1.6, -2.4, -1.4], "cone_deg": 20,
+             "color": [1, 0.9, 0.8], "intensity": 1.2}],
+        "meshes": [{"shape": "plane", "size": [6, 6], "color": [0.5, 0.48, 0.45]},
+                   {"shape": "sphere", "radius": 0.5, "subdivisions": 32, "translate": [-0.2, 0.5, 0],
+                    "color": [0.7, 0.3, 0.25]},
+                   {"shape": "sphere", "radius": 0.25, "subdivisions": 24, "translate": [0.7, 0.25, 0.4],
+                    "color": [0.3, 0.5, 0.7]}],
+    }
+
+
+def bench_scenes(scale, folder, sweeps=False, extra=False, data_dir=None, log=True):
+    """The bench's scenes as [(name, scene dict)]: wisps, head, grass, fox (when Fox.glb exists), curtain;
+    with sweeps, every sweep point (sweep_<sweep>_<value>, sweep_base) at the same scale; with extra, the
+    mesh-only check scene (spheres)."""
+    out = [("wisps", wisps_scene(scale)), ("head", head_scene(scale)), ("grass", grass_scene(scale))]
+    dd = data_dir or data_dir_default()
+    if os.path.exists(os.path.join(dd, "Fox.glb")):
+        out.append(("fox", fox_scene(scale, os.path.abspath(dd))))
+    elif log:
+        print(f"bench_methods: skipping the fox scene: no Fox.glb in {dd}", file=sys.stderr)
+    out.append(("curtain", curtain_scene(scale, os.path.join(folder, "curtain"))))
+    if sweeps:
+        base, sw, _ = sweep_scenes(scale)
+        out.append(("sweep_base", base))
+        for sweep, points in sw.items():
+            out += [(f"sweep_{sweep}_{v}", sc) for v, sc in points]
+    if extra:
+        out.append(("spheres", spheres_scene(scale)))
+    return out
+
+
 def smoke_scene():
     """A tiny head (64 x 48, 600 strands x 8 segments) for the test suite."""
     s = head_scene(1.0, count=600, segments=8)
@@ -499,9 +538,8 @@ def sweep_scene(scale, thickness=0.0008, count=6000, elevation=None, segments=24
     return s
 
 
-def run_sweeps(renderer, scale, ref_spp, out, flip_metric):
-    """Error against thickness, density, light elevation and shadow resolution, for every method."""
-    rows = []
+def sweep_scenes(scale):
+    """The sweeps' scenes: (base scene, {sweep: [(value, scene)]}, camera-to-head distance)."""
     base = sweep_scene(scale)
     cam = base["camera"]
     distance = math.dist(cam["eye"], [0, 1.4, 0])  # camera to the head's centre
@@ -512,6 +550,14 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric):
         "density": [(n, sweep_scene(scale, count=n)) for n in (500, 2000, 8000, 32000)],
         "light_elevation": [(e, sweep_scene(scale, elevation=e)) for e in (2, 5, 10, 30, 60)],
     }
+    return base, sweeps, distance
+
+
+def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
+    """Error against thickness, density, light elevation and shadow resolution, for every method
+    (and, with a MitsubaRefs, against Mitsuba's reference too)."""
+    rows = []
+    base, sweeps, distance = sweep_scenes(scale)
     methods = sweep_configs()
     for sweep, points in sweeps.items():
         for value, scene in points:
