@@ -26,7 +26,7 @@ file(GLOB FF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(FF_CLI_TESTS)
   add_executable(test_cli ${FF_CLI_TESTS})
   target_link_libraries(test_cli PRIVATE ff_engine GTest::gtest_main)
-  add_dependencies(test_cli filiform-render)
+  add_dependencies(test_cli filiform-render filiform-export)
   add_dependencies(test_cli filiform-view)  # tests/cli/test_viewer.cpp runs it under xvfb-run
   gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endif()

@@ -262,6 +262,12 @@ def bench_scenes(scale, folder, sweeps=False, extra=False, data_dir=None, log=Tr
             out += [(f"sweep_{sweep}_{v}", sc) for v, sc in points]
     if extra:
         out.append(("spheres", spheres_scene(scale)))
+        # The curtain half transparent (stochastic opacity) under a hard-edged spot across it, with hair ambient.
+        c = json.loads(json.dumps(dict(out)["curtain"]))
+        c["hair"][0].update(transparency=0.5, ambient=[0.03, 0.03, 0.03])
+        c["lights"].append({"type": "spot", "position": [0.8, 1.9, 1.2], "direction": [-0.8, -0.7, -1.2],
+                            "cone_deg": 12, "color": [1, 0.9, 0.8], "intensity": 1.5})
+        out.append(("curtain_spot", c))
     return out
 
 
