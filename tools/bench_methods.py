@@ -45,7 +45,8 @@ import bench  # noqa: E402  (tools/bench.py: the shared head scene)
 import flip  # noqa: E402  (tools/flip.py)
 
 COLUMNS = ["scene", "method", "setting", "gpu_ms", "wall_ms", "peak_mem_MiB", "rmse", "psnr", "alpha_rmse", "flip",
-           "width", "height", "fragments", "pixel_overflow", "pool_overflow", "pool_MiB", "bands", "passes", "note"]
+           "width", "height", "fragments", "pixel_overflow", "pool_overflow", "pool_MiB", "bands", "passes", "note",
+           "rmse_mitsuba", "alpha_rmse_mitsuba", "flip_mitsuba"]
 
 FULL_W, FULL_H = 1280, 720
 
@@ -195,35 +196,128 @@ def curtain_scene(scale, folder):
     return s
 
 
-def mitsuba_rows(scene, ref, out, flip_metric, spps=(1, 4, 16, 64)):
-    """Mitsuba 3 (LLVM, same cores) on the curtain at several sample counts, run in build/venv
-    (tools/setup_bench.sh); [] with a message when it is not installed."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    py = os.path.join(here, "..", "build", "venv", "bin", "python")
-    if not os.access(py, os.X_OK) or subprocess.run([py, "-c", "import mitsuba"], capture_output=True).returncode:
-        print("bench_methods: no Mitsuba 3 (run tools/setup_bench.sh): the curtain has no Mitsuba points",
-              file=sys.stderr)
-        return []
-    folder = os.path.join(out, "mitsuba_series")
+def _file_crc(path, crc=0):
+    with open(path, "rb") as f:
+        return zlib.crc32(f.read(), crc)
+
+
+class MitsubaRefs:
+    """The second, independent reference: Mitsuba 3 (tools/mitsuba_check.py --render, in a Python that has
+    `mitsuba`, e.g. build/venv from tools/setup_bench.sh) on the geometry filiform-export writes. Renders are
+    cached under cache_dir by scene content, spp and the versions of the exporter and the script.
+    `ok` is False (and `why` says why) when Mitsuba or the exporter is missing: the bench then skips it."""
+
+    def __init__(self, build, cache_dir, python=None):
+        here = os.path.dirname(os.path.abspath(__file__))
+        self.script = os.path.join(here, "mitsuba_check.py")
+        self.export = os.path.join(build, "apps", "filiform-export")
+        self.cache_dir = cache_dir
+        candidates = [python, os.environ.get("FF_MITSUBA_PYTHON"), os.path.join(build, "venv", "bin", "python"),
+                      os.path.join(here, "..", "build", "venv", "bin", "python")]
+        self.python, self.ok, self.why = None, False, ""
+        if not os.access(self.export, os.X_OK):
+            self.why = f"no {self.export} (cmake --build {build} --target filiform-export)"
+            return
+        for py in candidates:
+            if py and os.access(py, os.X_OK) and subprocess.run(
+                    [py, "-c", "import mitsuba"], capture_output=True).returncode == 0:
+                self.python = py
+                break
+        if not self.python:
+            self.why = ("no Python with Mitsuba 3 (run tools/setup_bench.sh, or point --mitsuba-python / "
+                        "FF_MITSUBA_PYTHON at one)")
+            return
+        self.version = _file_crc(self.export, _file_crc(self.script))
+        self.ok = True
+
+    def render(self, scene, name, spps):
+        """{spp: (image dict, seconds)} for each spp (times after a 1-spp warm-up when anything is rendered)."""
+        os.makedirs(self.cache_dir, exist_ok=True)
+        key = zlib.crc32(json.dumps(scene, sort_keys=True).encode(), self.version) & 0xFFFFFFFF
+        prefix = os.path.join(self.cache_dir, f"{name}_mitsuba_{key:08x}")
+        times = {}
+        if os.path.exists(prefix + ".json"):
+            with open(prefix + ".json") as f:
+                times = json.load(f)["seconds"]
+        missing = [n for n in spps if str(n) not in times or not os.path.exists(f"{prefix}_{n}.npy")]
+        if missing:
+            scene_path, export = prefix + ".scene.json", prefix + ".ffx"
+            with open(scene_path, "w") as f:
+                json.dump(scene, f)
+            p = subprocess.run([self.export, scene_path, export, "-q"], capture_output=True, text=True)
+            if p.returncode != 0:
+                raise RuntimeError(f"{name}: filiform-export failed: {p.stderr.strip()[-1500:]}")
+            print(f"  mitsuba {name}: {','.join(map(str, missing))} spp ...", file=sys.stderr, flush=True)
+            p = subprocess.run([self.python, self.script, "--render", export, "--spp", ",".join(map(str, missing)),
+                                "--out-prefix", prefix + ".new", "--warmup"], capture_output=True, text=True)
+            if p.returncode != 0:
+                raise RuntimeError(f"{name}: Mitsuba failed: {p.stderr.strip()[-1500:]}")
+            with open(prefix + ".new.json") as f:
+                new = json.load(f)["seconds"]
+            for n in missing:
+                os.replace(f"{prefix}.new_{n}.npy", f"{prefix}_{n}.npy")
+            times.update(new)
+            with open(prefix + ".json.tmp", "w") as f:
+                json.dump({"seconds": times}, f)
+            os.replace(prefix + ".json.tmp", prefix + ".json")
+            for tmp in (prefix + ".new.json", export, export + ".curves.txt"):
+                if os.path.exists(tmp):
+                    os.remove(tmp)
+        out = {}
+        for n in spps:
+            rgba = np.load(f"{prefix}_{n}.npy")
+            out[n] = ({c: rgba[..., i] for i, c in enumerate("RGBA")}, times[str(n)])
+        return out
+
+
+REF_COLUMNS = ["scene", "width", "height", "engine_spp", "engine_s", "mitsuba_spp", "mitsuba_s", "flip", "rmse",
+               "alpha_rmse", "mean_alpha_engine", "mean_alpha_mitsuba", "mean_rgb_engine", "mean_rgb_mitsuba",
+               "engine_floor_flip", "engine_floor_rmse", "mitsuba_floor_flip", "mitsuba_floor_rmse"]
+
+
+def references(renderer, mitsuba, scene, name, ref_spp, mitsuba_spp, cache_dir, flip_metric, series=()):
+    """Both references of a scene: (engine ref image, its stats, Mitsuba ref image or None, a REF_COLUMNS row
+    or None, Mitsuba series rows). The row holds the two references' agreement (flip, rmse, alpha_rmse: engine
+    at ref_spp against Mitsuba at mitsuba_spp), their mean coverage and radiance, and each one's noise floor:
+    itself at a quarter of its samples against itself at full."""
+    ref, ref_stats = reference(renderer, scene, name, ref_spp, cache_dir)
+    if mitsuba is None or not mitsuba.ok:
+        return ref, ref_stats, None, None, []
+    q_e, q_m = max(1, ref_spp // 4), max(1, mitsuba_spp // 4)
+    eng_q, _ = reference(renderer, scene, name, q_e, cache_dir)
+    try:
+        got = mitsuba.render(scene, name, sorted(set([q_m, mitsuba_spp] + list(series))))
+    except RuntimeError as e:
+        print(f"  {e}", file=sys.stderr)
+        return ref, ref_stats, None, None, []
+    m_ref, m_s = got[mitsuba_spp]
+    agree = errors(ref, m_ref, flip_metric)
+    fe, fm = errors(ref, eng_q, flip_metric), errors(m_ref, got[q_m][0], flip_metric)
     cam = scene["camera"]
-    p = subprocess.run([py, os.path.join(here, "mitsuba_check.py"), "--series", ",".join(map(str, spps)),
-                        "--width", str(cam["width"]), "--height", str(cam["height"]), "--out", folder],
-                       capture_output=True, text=True)
-    if p.returncode != 0:
-        print(f"bench_methods: Mitsuba failed: {p.stderr.strip()[-1500:]}", file=sys.stderr)
-        return []
-    with open(os.path.join(folder, "series.json")) as f:
-        series = json.load(f)
+    row = {"scene": name, "width": cam["width"], "height": cam["height"], "engine_spp": ref_spp,
+           "engine_s": round(ref_stats["gpu_ms"] / 1000, 3), "mitsuba_spp": mitsuba_spp, "mitsuba_s": round(m_s, 3),
+           "flip": agree["flip"], "rmse": agree["rmse"], "alpha_rmse": agree["alpha_rmse"],
+           "mean_alpha_engine": float(ref["A"].mean()), "mean_alpha_mitsuba": float(m_ref["A"].mean()),
+           "mean_rgb_engine": float(composite(ref)[0].mean()), "mean_rgb_mitsuba": float(composite(m_ref)[0].mean()),
+           "engine_floor_flip": fe["flip"], "engine_floor_rmse": fe["rmse"],
+           "mitsuba_floor_flip": fm["flip"], "mitsuba_floor_rmse": fm["rmse"]}
+    row = {k: (round(v, 6) if isinstance(v, float) and math.isfinite(v) else v) for k, v in row.items()}
+    print(f"  references {name}: engine {ref_spp} spp vs Mitsuba {mitsuba_spp} spp: flip {row['flip']:.4f} "
+          f"rmse {row['rmse']:.4f}, mean alpha {row['mean_alpha_engine']:.4f} / {row['mean_alpha_mitsuba']:.4f}; "
+          f"floors flip {row['engine_floor_flip']:.4f} / {row['mitsuba_floor_flip']:.4f}", file=sys.stderr, flush=True)
     rows = []
-    for n in spps:
-        rgba = np.load(os.path.join(folder, f"mitsuba_{n}.npy"))
-        img = {c: rgba[..., i] for i, c in enumerate("RGBA")}
-        secs = series[str(n)]
+    for n in series:
+        img, secs = got[n]
         stats = {"gpu_ms": secs * 1000, "wall_ms": secs * 1000, "peak_mem_MiB": float("nan"), "width": cam["width"],
                  "height": cam["height"], "note": "Mitsuba 3 llvm_ad_rgb, render call after a warm-up (CPU)"}
-        rows.append(row_for("curtain", "mitsuba", f"spp={n}", stats, errors(ref, img, flip_metric)))
-        print(f"  curtain mitsuba spp={n}: {secs:.2f} s  flip {rows[-1]['flip']:.4f}", file=sys.stderr, flush=True)
-    return rows
+        r = row_for(name, "mitsuba", f"spp={n}", stats, errors(ref, img, flip_metric))
+        r.update(_suffixed(errors(m_ref, img, flip_metric)))
+        rows.append(r)
+    return ref, ref_stats, m_ref, row, rows
+
+
+def _suffixed(err):
+    return {f"{k}_mitsuba": (round(v, 6) if math.isfinite(v) else v) for k, v in err.items() if k != "psnr"}
 
 
 def spheres_scene(scale):
@@ -503,13 +597,24 @@ def write_csv(path, rows, columns):
     os.replace(tmp, path)
 
 
-def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric):
-    rows = []
+def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric, mitsuba=None, mitsuba_spp=None,
+              mitsuba_series=(1, 4, 16, 64)):
+    """Every config on every scene, with errors against the engine's reference (rmse, flip, ...) and, when
+    mitsuba is given and works, against Mitsuba's (*_mitsuba columns); OUT/references.csv compares the two."""
+    rows, ref_rows = [], []
     for scene_name, scene in scenes:
         t0 = time.time()
-        ref, ref_stats = reference(renderer, scene, scene_name, ref_spp, os.path.join(out, "ref"))
-        rows.append(row_for(scene_name, "reference", f"spp={ref_spp}", ref_stats,
-                            {"rmse": 0.0, "psnr": float("inf"), "alpha_rmse": 0.0, "flip": 0.0}))
+        ref, ref_stats, m_ref, ref_row, m_rows = references(
+            renderer, mitsuba, scene, scene_name, ref_spp, mitsuba_spp or ref_spp, os.path.join(out, "ref"),
+            flip_metric, series=mitsuba_series)
+        r0 = row_for(scene_name, "reference", f"spp={ref_spp}", ref_stats,
+                     {"rmse": 0.0, "psnr": float("inf"), "alpha_rmse": 0.0, "flip": 0.0})
+        if m_ref is not None:
+            r0.update(_suffixed(errors(m_ref, ref, flip_metric)))
+            ref_rows.append(ref_row)
+            write_csv(os.path.join(out, "references.csv"), ref_rows, REF_COLUMNS)
+        rows.append(r0)
+        rows += m_rows
         for method, setting, args in configs:
             name = f"{scene_name}_{method}_{setting}".replace(" ", "_").replace("=", "").replace("(", "").replace(")", "")
             try:
@@ -518,9 +623,13 @@ def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric):
                 print(f"  {e}", file=sys.stderr)
                 continue
             r = row_for(scene_name, method, setting, stats, errors(ref, img, flip_metric))
+            extra = ""
+            if m_ref is not None:
+                r.update(_suffixed(errors(m_ref, img, flip_metric)))
+                extra = f"  flip/mitsuba {r['flip_mitsuba']:.4f}"
             rows.append(r)
             print(f"  {scene_name:6s} {method:13s} {setting:16s} gpu {r['gpu_ms']:9.1f} ms  flip {r['flip']:.4f}  "
-                  f"rmse {r['rmse']:.4f}  mem {r['peak_mem_MiB']} MiB", file=sys.stderr, flush=True)
+                  f"rmse {r['rmse']:.4f}  mem {r['peak_mem_MiB']} MiB{extra}", file=sys.stderr, flush=True)
         print(f"  {scene_name}: {time.time() - t0:.0f} s", file=sys.stderr, flush=True)
         write_csv(os.path.join(out, "results.csv"), rows, COLUMNS)
     return rows
@@ -562,13 +671,16 @@ def sweep_scenes(scale):
 def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
     """Error against thickness, density, light elevation and shadow resolution, for every method
     (and, with a MitsubaRefs, against Mitsuba's reference too)."""
-    rows = []
+    rows, ref_rows = [], []
     base, sweeps, distance = sweep_scenes(scale)
     methods = sweep_configs()
     for sweep, points in sweeps.items():
         for value, scene in points:
             tag = f"{sweep}_{value}"
-            ref, _ = reference(renderer, scene, f"sweep_{tag}", ref_spp, os.path.join(out, "ref"))
+            ref, _, m_ref, ref_row, _ = references(renderer, mitsuba, scene, f"sweep_{tag}", ref_spp, ref_spp,
+                                                   os.path.join(out, "ref"), flip_metric)
+            if ref_row:
+                ref_rows.append(ref_row)
             for method, args in methods:
                 try:
                     stats, img = renderer.render(scene, args, f"sw_{tag}_{method}".replace(" ", "_"), frames=1)
@@ -576,11 +688,16 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
                     print(f"  {e}", file=sys.stderr)
                     continue
                 e = errors(ref, img, flip_metric)
+                if m_ref is not None:
+                    e.update(_suffixed(errors(m_ref, img, flip_metric)))
                 rows.append({"sweep": sweep, "value": value, "method": method, **e,
                              "pixel_overflow": stats.get("pixel_overflow", 0)})
                 print(f"  sweep {sweep}={value} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
     # Shadow-buffer resolution: the shadow-buffer methods only (the reference has exact shadows).
-    ref, _ = reference(renderer, base, "sweep_base", ref_spp, os.path.join(out, "ref"))
+    ref, _, m_ref, ref_row, _ = references(renderer, mitsuba, base, "sweep_base", ref_spp, ref_spp,
+                                           os.path.join(out, "ref"), flip_metric)
+    if ref_row:
+        ref_rows.append(ref_row)
     for res in (256, 512, 1024, 2048, 4096):
         for method, args in methods:
             if "raytrace" in method:
@@ -594,11 +711,16 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
                 print(f"  {e}", file=sys.stderr)
                 continue
             e = errors(ref, img, flip_metric)
+            if m_ref is not None:
+                e.update(_suffixed(errors(m_ref, img, flip_metric)))
             rows.append({"sweep": "shadow_res", "value": res, "method": method, **e,
                          "pixel_overflow": stats.get("pixel_overflow", 0)})
             print(f"  sweep shadow_res={res} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
     write_csv(os.path.join(out, "sweeps.csv"), rows,
-              ["sweep", "value", "method", "rmse", "psnr", "alpha_rmse", "flip", "pixel_overflow"])
+              ["sweep", "value", "method", "rmse", "psnr", "alpha_rmse", "flip", "pixel_overflow",
+               "rmse_mitsuba", "alpha_rmse_mitsuba", "flip_mitsuba"])
+    if ref_rows:
+        write_csv(os.path.join(out, "sweep_references.csv"), ref_rows, REF_COLUMNS)
     return rows, distance
 
 
@@ -692,6 +814,10 @@ def main():
     ap.add_argument("--no-bench", action="store_true", help="skip the main bench (sweeps / flicker only)")
     ap.add_argument("--own-flip", action="store_true", help="use tools/flip.py even if flip_evaluator is importable")
     ap.add_argument("--smoke", action="store_true", help="the test-suite configuration (seconds)")
+    ap.add_argument("--mitsuba-spp", type=int, default=None,
+                    help="Mitsuba 3 reference samples per pixel (default: --ref-spp; sweeps: --sweep-ref-spp)")
+    ap.add_argument("--mitsuba-python", help="a Python with mitsuba (default: FF_MITSUBA_PYTHON, BUILD/venv, build/venv)")
+    ap.add_argument("--no-mitsuba", action="store_true", help="skip the second reference (Mitsuba 3)")
     a = ap.parse_args()
     if a.quick:
         a.scale, a.ref_spp = 0.25, min(a.ref_spp, 64)
@@ -706,38 +832,31 @@ def main():
         return run_smoke(renderer, a.out, flip_metric)
 
     import plots  # tools/plots.py (matplotlib)
+    mitsuba = None
+    if not a.no_mitsuba:
+        mitsuba = MitsubaRefs(a.build, os.path.join(a.out, "ref"), python=a.mitsuba_python)
+        if mitsuba.ok:
+            print(f"bench_methods: second reference: Mitsuba 3 in {mitsuba.python}", file=sys.stderr)
+        else:
+            print(f"bench_methods: skipping the Mitsuba 3 reference: {mitsuba.why}", file=sys.stderr)
+            mitsuba = None
     t_start = time.time()
     if not a.no_bench:
         wanted = a.scenes.split(",")
+        known = dict(bench_scenes(a.scale, a.out, log="fox" in wanted, extra=True))
         scenes = []
         for name in wanted:
-            if name == "wisps":
-                scenes.append((name, wisps_scene(a.scale)))
-            elif name == "head":
-                scenes.append((name, head_scene(a.scale)))
-            elif name == "grass":
-                scenes.append((name, grass_scene(a.scale)))
-            elif name == "curtain":
-                scenes.append((name, curtain_scene(a.scale, os.path.join(a.out, "curtain"))))
-            elif name == "fox":
-                dd = data_dir_default()
-                if os.path.exists(os.path.join(dd, "Fox.glb")):
-                    scenes.append((name, fox_scene(a.scale, os.path.abspath(dd))))
-                else:
-                    print(f"bench_methods: skipping the fox scene: no Fox.glb in {dd}", file=sys.stderr)
-            else:
+            if name in known:
+                scenes.append((name, known[name]))
+            elif name != "fox":
                 raise SystemExit(f"bench_methods: unknown scene {name!r}")
-        rows = run_bench(renderer, scenes, main_configs(), a.ref_spp, a.out, flip_metric)
-        if "curtain" in wanted:
-            curtain = dict(scenes)["curtain"]
-            ref, _ = reference(renderer, curtain, "curtain", a.ref_spp, os.path.join(a.out, "ref"))
-            rows += mitsuba_rows(curtain, ref, a.out, flip_metric)
-            write_csv(os.path.join(a.out, "results.csv"), rows, COLUMNS)
+        rows = run_bench(renderer, scenes, main_configs(), a.ref_spp, a.out, flip_metric, mitsuba=mitsuba,
+                         mitsuba_spp=a.mitsuba_spp or a.ref_spp)
         plots.chart(rows, os.path.join(a.out, "chart.png"))
         print(f"bench: {time.time() - t_start:.0f} s", file=sys.stderr)
     if a.sweeps:
         t0 = time.time()
-        rows, distance = run_sweeps(renderer, a.sweep_scale, a.sweep_ref_spp, a.out, flip_metric)
+        rows, distance = run_sweeps(renderer, a.sweep_scale, a.sweep_ref_spp, a.out, flip_metric, mitsuba=mitsuba)
         plots.sweeps(rows, a.out)
         print(f"sweeps: {time.time() - t0:.0f} s", file=sys.stderr)
     if a.flicker:
