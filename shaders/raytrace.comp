@@ -1,9 +1,9 @@
 #version 460
 // Reference renderer (seed 13.2, brute force): meshes as triangles and every strand segment as an
-// explicit cone frustum (its two end radii; flat end caps at the strand's root and tip), in one BVH. Each pixel's square
-// is supersampled on a jittered n x n grid; every hit is shaded with exact ray-traced shadows
-// (meshes and hair are opaque occluders; a strand's own segment and its neighbours do not shadow
-// it, as in the blending method) and the same shading functions. A strand with opacity < 1 is hit
+// explicit cone frustum (its two end radii; round joints, flat end caps at the strand's root and
+// tip), in one BVH. Each pixel's square is supersampled on a jittered n x n grid; every hit is
+// shaded with exact ray-traced shadows (meshes and hair are opaque occluders; a strand's own segment
+// and its neighbours do not shadow it, as in the blending method) and the same shading functions. A strand with opacity < 1 is hit
 // stochastically with probability = opacity. One dispatch adds `rows` sample rows to an
 // accumulation buffer (sum of premultiplied colour, hit count), so long renders report progress.
 #extension GL_GOOGLE_include_directive : require
@@ -41,8 +41,8 @@ uint g_skip_segment = 0u;
 
 // Ray against segment s: a cone frustum from radius r0 at point a to r1 at point b (half the
 // diameters; a cylinder when they are equal). Returns (t, u, 0): u in [0, 1] along the axis. Flat
-// caps close the strand at its root and tip only; interior ends are open, where the neighbouring
-// segment continues the strand.
+// caps close the strand at its root and tip; interior joints are balls of the joint's radius (the
+// strand is the union of its frusta and joint balls: what a round tube bent at its points is).
 //
 // Precision: a strand is ~1e-4 of its distance wide. Solving the quadric with the origin at the eye
 // subtracts r^2 (~1e-6 at 10 units for a quarter pixel) from |o - axis|^2 (~100), below the float
@@ -88,22 +88,36 @@ vec3 segment_hit(uint s, vec3 o, vec3 d) {
             bu = ax_t / len;
         }
     }
-    // End caps (discs) where the strand ends, also solved from the shifted origin.
-    if (abs(dd) > 0.0) {
-        if ((seg.y & FF_SEG_ROOT) != 0u) {
-            float t = -qd / dd;
-            vec3 p = q + t * d;
-            if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r0 * r0) {
-                best = tc + t;
-                bu = 0.0;
-            }
+    // End caps (discs) where the strand ends, also solved from the shifted origin; entered from
+    // outside only (a ray leaving a strand from inside does not hit it, as for the side).
+    if ((seg.y & FF_SEG_ROOT) != 0u && dd > 0.0) {
+        float t = -qd / dd;
+        vec3 p = q + t * d;
+        if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r0 * r0) {
+            best = tc + t;
+            bu = 0.0;
         }
-        if ((seg.y & FF_SEG_TIP) != 0u) {
-            float t = (len - qd) / dd;
-            vec3 p = q + t * d - len * ax;
-            if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r1 * r1) {
-                best = tc + t;
-                bu = 1.0;
+    }
+    if ((seg.y & FF_SEG_TIP) != 0u && dd < 0.0) {
+        float t = (len - qd) / dd;
+        vec3 p = q + t * d - len * ax;
+        if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r1 * r1) {
+            best = tc + t;
+            bu = 1.0;
+        }
+    }
+    // Interior joints are round: a ball of the joint's radius at the segment's first point (every
+    // interior point is the first point of exactly one segment), so a bend has neither a gap on its
+    // outside nor a notch. Solved from the ray's closest approach to the centre, like the side.
+    if ((seg.y & FF_SEG_ROOT) == 0u) {
+        float tb = -dot(oc, d);
+        vec3 qb = oc + tb * d;
+        float h2 = r0 * r0 - dot(qb, qb);
+        if (h2 >= 0.0) {
+            float t = tb - sqrt(h2);
+            if (t > 0.0 && (best < 0.0 || t < best)) {
+                best = t;
+                bu = 0.0;
             }
         }
     }

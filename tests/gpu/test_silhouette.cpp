@@ -403,6 +403,49 @@ TEST_F(CappedSilhouette, BlendAndReferenceMatchHullArea) {
     }
 }
 
+// The reference's joints are round: a zigzag strand (90-degree bends, 10 px wide, seen square-on through
+// a nearly orthographic camera) covers its segments' rectangles plus, at each bend, the joint ball's
+// quarter disc outside them: per bend  2 L w - w^2 / 4 + pi w^2 / 16  for the two half-segments meeting
+// there. Open-ended segments leave the outer corner of every bend uncovered (measured: 0.912 of this
+// area). 0.8% (the noise is 0.24%).
+class ReferenceJoints : public GpuTest {};
+
+TEST_F(ReferenceJoints, RoundBends) {
+    const uint32_t W = 200, H = 150;
+    const float w = 10.0f, L = 12.0f;
+    GeoBuilder b;
+    b.material(glm::vec3(1.0f));
+    // A staircase: up, right, up, right, ... 12 bends 12 px apart (more than w: their corners do not
+    // interact), ends far outside the image (left and right).
+    std::vector<glm::vec3> pts = {{-300.0f, -40.0f, 0.0f}, {-60.0f, -40.0f, 0.0f}};
+    glm::vec3 p = pts.back();
+    for (int i = 0; i < 11; ++i) {
+        p += (i % 2 == 0) ? glm::vec3(0.0f, L, 0.0f) : glm::vec3(L, 0.0f, 0.0f);
+        pts.push_back(p);
+    }
+    pts.push_back(p + glm::vec3(300.0f, 0.0f, 0.0f));
+    b.strand(pts, w, glm::vec3(0.5f), 0.0f, 0);
+    // Exact: the tube's length inside the image times w, minus w^2/4 and plus pi w^2/16 per bend (every
+    // bend is at least w from the image's edges). The axis inside the image: x from -100 to 100.
+    double length = 0.0;
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+        glm::vec3 a = pts[i], c = pts[i + 1];
+        a.x = std::clamp(a.x, -100.0f, 100.0f);
+        c.x = std::clamp(c.x, -100.0f, 100.0f);
+        length += glm::length(c - a);
+    }
+    const int bends = int(pts.size()) - 2;
+    const double exact = length * w + bends * (-0.25 * w * w + M_PI * w * w / 16.0);
+    RenderSettings rs = test::fast_settings();
+    rs.method = Method::raytrace;
+    rs.raytrace_spp = 64;
+    FrameImage ref = render(matte_scene(test::square_camera(W, H, float(W))), b.g, rs);
+    ASSERT_FALSE(ref.rgba.empty());
+    const double got = total_alpha(ref);
+    std::printf("  zigzag: alpha %.2f, exact (round joints) %.2f, ratio %.4f\n", got, exact, got / exact);
+    EXPECT_NEAR(got / exact, 1.0, 0.008);
+}
+
 INSTANTIATE_TEST_SUITE_P(Fans, StrandSilhouette, ::testing::ValuesIn(kFans),
                          [](const auto& info) { return std::string(info.param.name); });
 
