@@ -1,7 +1,7 @@
 #version 460
 // Reference renderer (seed 13.2, brute force): meshes as triangles and every strand segment as an
-// explicit cone frustum (its two end radii; round joints, flat end caps at the strand's root and
-// tip), in one BVH. Each pixel's square is supersampled on a jittered n x n grid; every hit is
+// explicit cone frustum (its two end radii) and every strand point as a ball (round joints and
+// ends), in one BVH. Each pixel's square is supersampled on a jittered n x n grid; every hit is
 // shaded with exact ray-traced shadows (meshes and hair are opaque occluders; a strand's own segment
 // and its neighbours do not shadow it, as in the blending method) and the same shading functions. A strand with opacity < 1 is hit
 // stochastically with probability = opacity. One dispatch adds `rows` sample rows to an
@@ -39,10 +39,37 @@ layout(push_constant) uniform Push {
 uint g_skip_strand = 0xffffffffu;
 uint g_skip_segment = 0u;
 
+// Whether p lies inside the frustum from point i to point i + 1 (radii from their diameters), or inside
+// the ball of point q (xyz + diameter). Only asked of points near the strand (ray origins on other
+// strands), where the squares do not cancel.
+bool inside_frustum(uint i, vec3 p) {
+    vec4 a = points[i], b = points[i + 1u];
+    vec3 ax = b.xyz - a.xyz;
+    float len = length(ax);
+    if (!(len > 0.0)) return false;
+    ax /= len;
+    vec3 ap = p - a.xyz;
+    float s = dot(ap, ax);
+    if (s < 0.0 || s > len) return false;
+    float r = 0.5 * mix(a.w, b.w, s / len);
+    vec3 perp = ap - s * ax;
+    return dot(perp, perp) < r * r;
+}
+bool inside_ball(vec4 q, vec3 p) { return dot(p - q.xyz, p - q.xyz) < 0.25 * q.w * q.w; }
+
+// Entry distance of the ray o + t d (d unit) into the ball of radius r around the origin, with oc = o - centre;
+// -1 when it misses or starts inside. From the closest approach, so nothing cancels.
+float ball_hit(vec3 oc, vec3 d, float r) {
+    float tb = -dot(oc, d);
+    vec3 q = oc + tb * d;
+    float h2 = r * r - dot(q, q);
+    return h2 >= 0.0 && tb - sqrt(h2) > 0.0 ? tb - sqrt(h2) : -1.0;
+}
+
 // Ray against segment s: a cone frustum from radius r0 at point a to r1 at point b (half the
-// diameters; a cylinder when they are equal). Returns (t, u, 0): u in [0, 1] along the axis. Flat
-// caps close the strand at its root and tip; interior joints are balls of the joint's radius (the
-// strand is the union of its frusta and joint balls: what a round tube bent at its points is).
+// diameters; a cylinder when they are equal), with the balls at its points (see below): the strand is
+// the union of its frusta and point balls, a round tube bent at its points with round ends (as
+// Mitsuba's and Embree's round linear curves are). Returns (t, u, 0): u in [0, 1] along the axis.
 //
 // Precision: a strand is ~1e-4 of its distance wide. Solving the quadric with the origin at the eye
 // subtracts r^2 (~1e-6 at 10 units for a quarter pixel) from |o - axis|^2 (~100), below the float
@@ -74,7 +101,7 @@ vec3 segment_hit(uint s, vec3 o, vec3 d) {
     vec3 qp = q - qd * ax;
     float best = -1.0, bu = 0.0;
     // Side: |qp + t dp| = r0 + k (qd + t dd), t measured from the shifted origin. A <= 0 only for a
-    // ray within atan(k) of the axis: then the caps (or the neighbouring segments) are what it hits.
+    // ray within atan(k) of the axis: then the balls (or the neighbouring segments) are what it hits.
     float R = r0 + k * qd;
     float A = dp2 - k * k * dd * dd;
     float B = dot(qp, dp) - k * dd * R;
@@ -88,38 +115,29 @@ vec3 segment_hit(uint s, vec3 o, vec3 d) {
             bu = ax_t / len;
         }
     }
-    // End caps (discs) where the strand ends, also solved from the shifted origin; entered from
-    // outside only (a ray leaving a strand from inside does not hit it, as for the side).
-    if ((seg.y & FF_SEG_ROOT) != 0u && dd > 0.0) {
-        float t = -qd / dd;
-        vec3 p = q + t * d;
-        if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r0 * r0) {
-            best = tc + t;
-            bu = 0.0;
-        }
+    // The strand's points are balls of their diameter: round joints (a bend has neither a gap on its
+    // outside nor a notch) and round ends. Each segment owns the ball at its first point (every point
+    // but the tip is the first point of exactly one segment) and the tip segment the tip's. Solved
+    // from the ray's closest approach to the centre, like the side.
+    bool root = (seg.y & FF_SEG_ROOT) != 0u, tip = (seg.y & FF_SEG_TIP) != 0u;
+    float ball0 = ball_hit(oc, d, r0);
+    float ball1 = tip ? ball_hit(o - b.xyz, d, r1) : -1.0;
+    if (best < 0.0 && ball0 < 0.0 && ball1 < 0.0) return vec3(-1.0);
+    // A ray that starts inside the strand's tube leaves it without hitting it (the tube is one solid:
+    // its parts overlap at joints, and a shadow ray from a strand lodged in a thick neighbour must not
+    // be shadowed by the neighbour's inner surfaces). Entering roots behind the origin already miss;
+    // this is the origin inside the neighbouring parts, tested only for a ray that hit something.
+    bool inside = inside_ball(a, o) || inside_ball(b, o) || (!root && inside_frustum(seg.x - 1u, o)) ||
+                  (!tip && inside_frustum(seg.x + 1u, o));
+    if (inside) return vec3(-1.0);
+    bool in_own = (ball0 > 0.0 || ball1 > 0.0) && inside_frustum(seg.x, o);
+    if (ball0 > 0.0 && !in_own && (best < 0.0 || ball0 < best)) {
+        best = ball0;
+        bu = 0.0;
     }
-    if ((seg.y & FF_SEG_TIP) != 0u && dd < 0.0) {
-        float t = (len - qd) / dd;
-        vec3 p = q + t * d - len * ax;
-        if (tc + t > 0.0 && (best < 0.0 || tc + t < best) && dot(p, p) <= r1 * r1) {
-            best = tc + t;
-            bu = 1.0;
-        }
-    }
-    // Interior joints are round: a ball of the joint's radius at the segment's first point (every
-    // interior point is the first point of exactly one segment), so a bend has neither a gap on its
-    // outside nor a notch. Solved from the ray's closest approach to the centre, like the side.
-    if ((seg.y & FF_SEG_ROOT) == 0u) {
-        float tb = -dot(oc, d);
-        vec3 qb = oc + tb * d;
-        float h2 = r0 * r0 - dot(qb, qb);
-        if (h2 >= 0.0) {
-            float t = tb - sqrt(h2);
-            if (t > 0.0 && (best < 0.0 || t < best)) {
-                best = t;
-                bu = 0.0;
-            }
-        }
+    if (ball1 > 0.0 && !in_own && (best < 0.0 || ball1 < best)) {
+        best = ball1;
+        bu = 1.0;
     }
     return vec3(best, bu, 0.0);
 }

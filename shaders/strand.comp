@@ -60,15 +60,6 @@ void joint(vec2 din, vec2 dout, float diameter, vec3 s, out vec2 n, out float m)
     m = camera_strand_half_width(frame.camera, diameter, s, n) / max(c, 0.25);
 }
 
-// Semi-axis along the segment of the image of a flat end disc (radius r, normal t) at p, pixels.
-float end_cap_extent(GpuCamera cam, vec3 p, float r, vec3 t) {
-    vec3 w = p - cam.eye.xyz;
-    float wt = dot(w, t);
-    float across = length(w - wt * t);
-    if (!(across > 0.0)) return r * camera_pixels_per_unit(cam, max(dot(w, cam.forward.xyz), NEAR));  // end-on
-    return r * abs(wt) / across * length(camera_jacobian(cam, p, t));
-}
-
 void draw_segment(uint s) {
     GpuCamera cam = frame.camera;
     GpuDrawSegment seg = segments[s];
@@ -104,12 +95,11 @@ void draw_segment(uint s) {
     float m0 = h0, m1 = h1;
     if (!root && sp.z > NEAR) joint(screen_dir(sp.xy, s0.xy, a), a, P0.w, s0, n0, m0);
     if (!tip && sn.z > NEAR) joint(a, screen_dir(s1.xy, sn.xy, a), P1.w, s1, n1, m1);
-    // End caps: the image of the flat end disc, a half-ellipse on the end edge. Its semi-axis along
-    // the segment is the image of the disc's radius toward the eye (u: the unit vector across the axis
-    // in the plane of the axis and the eye), r |J u| = r |t . w| / |w - (t . w) t| |J t| (J: the
-    // projection's Jacobian; J w = 0 for w along the view ray).
-    float cap0 = root ? end_cap_extent(cam, P0.xyz, 0.5 * P0.w, t) : 0.0;
-    float cap1 = tip ? end_cap_extent(cam, P1.xyz, 0.5 * P1.w, t) : 0.0;
+    // Round ends (README "Conventions"): the root and tip are balls of the strand's diameter, whose image
+    // is (to first order) the ellipse with support r |J^T n| in every screen direction n; the cap is its
+    // half beyond the end edge: half width across, and along the segment its extent in that direction.
+    float cap0 = root ? camera_strand_half_width(cam, P0.w, s0, -a) : 0.0;
+    float cap1 = tip ? camera_strand_half_width(cam, P1.w, s1, a) : 0.0;
     Footprint f = segment_footprint(s0.xy, s1.xy, n0, m0, n1, m1, h0, h1, cap0, cap1);
 
     vec2 lo, hi;

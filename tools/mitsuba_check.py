@@ -525,8 +525,10 @@ def main():
     import bench_methods as bm
     a.spp = int(a.spp)
     os.makedirs(a.out, exist_ok=True)
-    scenes = bm.bench_scenes(a.scale, os.path.join(a.out, "inputs"), sweeps=a.all, extra=True)
-    names = [n for n, _ in scenes] if a.all else (a.scene or "curtain").split(",")
+    wanted = (a.scene or "curtain").split(",")
+    scenes = bm.bench_scenes(a.scale, os.path.join(a.out, "inputs"),
+                             sweeps=a.all or any(n.startswith("sweep") for n in wanted), extra=True)
+    names = [n for n, _ in scenes] if a.all else wanted
     lookup = dict(scenes)
     for n in names:
         if n not in lookup:

@@ -37,15 +37,4 @@ float camera_strand_half_width(GpuCamera cam, float diameter, vec3 s, vec2 n) {
     return 0.5 * diameter * camera_pixels_per_unit(cam, s.z) * sqrt(1.0 + off * off);
 }
 
-// Screen-space image (pixels) of a small world-space offset `delta` at world point p: the projection's
-// Jacobian at p applied to delta.
-vec2 camera_jacobian(GpuCamera cam, vec3 p, vec3 delta) {
-    vec3 rel = p - cam.eye.xyz;
-    float z = dot(rel, cam.forward.xyz);
-    float f = 0.5 * float(cam.size.y) / cam.eye.w;
-    float x = dot(rel, cam.right.xyz), y = dot(rel, cam.up.xyz);
-    float dx = dot(delta, cam.right.xyz), dy = dot(delta, cam.up.xyz), dz = dot(delta, cam.forward.xyz);
-    return (f / z) * vec2(dx - (x / z) * dz, -(dy - (y / z) * dz));
-}
-
 #endif

@@ -2,9 +2,9 @@
 //
 // A segment's footprint is the quadrilateral between its two joint edges (mitred at interior joints,
 // so that consecutive segments of a strand share an edge exactly and tile without gaps or overlap),
-// plus, at the strand's root and tip, the projected half-ellipse of the cylinder's end (semi-axes:
-// half width across, half width * |cos(angle to the view ray)| along), so that a strand seen end-on
-// covers its disc. The coverage A of pixel (x, y) is the area of the footprint inside
+// plus, at the strand's root and tip, half the image of its round end (a ball: semi-axes the half
+// width across and the ball's extent along, strand.comp), so that a strand seen end-on covers its
+// disc. The coverage A of pixel (x, y) is the area of the footprint inside
 // [x, x+1] x [y, y+1]: no minimum width, exact for any width.
 //
 // The area is computed by Green's theorem rather than by clipping: for the unit square,

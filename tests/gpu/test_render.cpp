@@ -157,8 +157,9 @@ INSTANTIATE_TEST_SUITE_P(StrandCoverage, StrandCoverage,
                                     std::to_string(int(info.param.angle_deg));
                          });
 
-// A short strand pointing along the view ray covers the disc of its near end: pi (w/2)^2 (the far end's disc,
-// 1/1000 smaller by perspective, hides behind it; the renderer draws half of each, so 0.1% low at most).
+// A short strand pointing along the view ray covers the disc that is the image of its near end's ball:
+// pi (w/2)^2 (the far end's, 1/1000 smaller by perspective, hides behind it; the renderer draws half of
+// each, so 0.1% low at most).
 class StrandEndOn : public GpuTest {};
 
 TEST_F(StrandEndOn, CoversDisc) {

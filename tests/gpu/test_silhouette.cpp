@@ -147,25 +147,33 @@ void add_silhouette_coverage(const Frame& fr, glm::dvec3 a, double ra, glm::dvec
         }
 }
 
-// Exact image area of a capped cone frustum (flat discs at both ends) whose image lies inside the view:
-// the solid is the convex hull of its two end discs and a perspective projection keeps convex hulls, so
-// its image is the convex hull of the two discs' images (each disc's rim sampled at 4096 points: the
-// polygon's area is within 1e-6 of the curve's).
+// Exact image area of a strand segment with round ends (a cone frustum and the balls at its two points)
+// whose image lies inside the view: for a cylinder the solid is the convex hull of its two balls (for a
+// cone within O(taper slope^2) of it), and a perspective projection keeps convex hulls, so its image is
+// the convex hull of the two balls' images. A ball's image is the projection of the circle where the
+// cone of rays from the eye touches it (each sampled at 4096 points: the polygon's area is within 1e-6
+// of the curve's).
 double capped_area(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb) {
-    const glm::dvec3 t = glm::normalize(b - a);
-    const glm::dvec3 e1 = glm::normalize(glm::cross(t, std::abs(t.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
-    const glm::dvec3 e2 = glm::cross(t, e1);
     std::vector<glm::dvec2> pts;
     const int n = 4096;
-    for (int end = 0; end < 2; ++end)
+    for (int end = 0; end < 2; ++end) {
+        const glm::dvec3 c = end == 0 ? a : b;
+        const double r = end == 0 ? ra : rb;
+        const glm::dvec3 v = fr.eye - c;
+        const double d2 = glm::dot(v, v);
+        const glm::dvec3 centre = c + v * (r * r / d2), axis = v / std::sqrt(d2);
+        const double rho = r * std::sqrt(1.0 - r * r / d2);
+        const glm::dvec3 e1 = glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+        const glm::dvec3 e2 = glm::cross(axis, e1);
         for (int i = 0; i < n; ++i) {
             const double ph = 2.0 * M_PI * i / n;
-            const glm::dvec3 p = (end == 0 ? a : b) + (end == 0 ? ra : rb) * (std::cos(ph) * e1 + std::sin(ph) * e2);
+            const glm::dvec3 p = centre + rho * (std::cos(ph) * e1 + std::sin(ph) * e2);
             const glm::dvec3 rel = p - fr.eye;
             const double z = glm::dot(rel, fr.f);
             const double sx = glm::dot(rel, fr.r) / (z * fr.tan_half * fr.aspect), sy = glm::dot(rel, fr.u) / (z * fr.tan_half);
             pts.push_back({(sx + 1.0) * 0.5 * fr.w, (1.0 - sy) * 0.5 * fr.h});
         }
+    }
     // Monotone chain convex hull.
     std::sort(pts.begin(), pts.end(), [](auto p, auto q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
     auto cross = [](glm::dvec2 o, glm::dvec2 p, glm::dvec2 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); };
@@ -347,14 +355,14 @@ TEST_F(SilhouetteConvergence, PerPixel) {
     }
 }
 
-// Short strands wholly inside the view, flat caps at both ends (a single segment is root and tip), in
+// Short strands wholly inside the view, round at both ends (a single segment is root and tip), in
 // random directions (some nearly along the view ray, some across it), off the view axis at 60 degrees
 // field of view, cylinders and tapered ones (30% over 20 px): the image's total alpha is the sum of the
-// capped solids' exact image areas (capped_area), within 1% for the blend and for the 64-spp reference.
-// (The blend joins its per-end half widths with straight edges, exact for a cylinder; a cone's true
-// outline is the common tangent of its end discs' images, which touches them off the end edges. That
-// is second order in the taper slope: measured -0.04% at 3 px, -0.4% at 6 px here, -0.85% for a 60% taper
-// over 20 px at 6 px; hair tapers far more slowly per segment.)
+// solids' exact image areas (capped_area), within 1% for the blend and for the 64-spp reference.
+// (The blend joins its per-end half widths with straight edges and puts half an ellipse on each end
+// edge: exact in area for a cylinder to first order in its angular width; a cone's outline is the common
+// tangent of its end balls' images, which touches them off the end edges: second order in the taper
+// slope.)
 class CappedSilhouette : public GpuTest {};
 
 TEST_F(CappedSilhouette, BlendAndReferenceMatchHullArea) {
