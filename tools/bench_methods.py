@@ -668,11 +668,15 @@ def sweep_scenes(scale):
     return base, sweeps, distance
 
 
-def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
-    """Error against thickness, density, light elevation and shadow resolution, for every method
-    (and, with a MitsubaRefs, against Mitsuba's reference too)."""
+SWEEP_NAMES = ("thickness", "density", "light_elevation", "shadow_res")
+
+
+def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None, names=SWEEP_NAMES):
+    """Error against thickness, density, light elevation and shadow resolution (those in names), for
+    every method (and, with a MitsubaRefs, against Mitsuba's reference too)."""
     rows, ref_rows = [], []
     base, sweeps, distance = sweep_scenes(scale)
+    sweeps = {k: v for k, v in sweeps.items() if k in names}
     methods = sweep_configs()
     for sweep, points in sweeps.items():
         for value, scene in points:
@@ -694,6 +698,8 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
                              "pixel_overflow": stats.get("pixel_overflow", 0)})
                 print(f"  sweep {sweep}={value} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
     # Shadow-buffer resolution: the shadow-buffer methods only (the reference has exact shadows).
+    if "shadow_res" not in names:
+        return _write_sweeps(out, rows, ref_rows), distance
     ref, _, m_ref, ref_row, _ = references(renderer, mitsuba, base, "sweep_base", ref_spp, ref_spp,
                                            os.path.join(out, "ref"), flip_metric)
     if ref_row:
@@ -716,12 +722,16 @@ def run_sweeps(renderer, scale, ref_spp, out, flip_metric, mitsuba=None):
             rows.append({"sweep": "shadow_res", "value": res, "method": method, **e,
                          "pixel_overflow": stats.get("pixel_overflow", 0)})
             print(f"  sweep shadow_res={res} {method}: flip {e['flip']:.4f}", file=sys.stderr, flush=True)
+    return _write_sweeps(out, rows, ref_rows), distance
+
+
+def _write_sweeps(out, rows, ref_rows):
     write_csv(os.path.join(out, "sweeps.csv"), rows,
               ["sweep", "value", "method", "rmse", "psnr", "alpha_rmse", "flip", "pixel_overflow",
                "rmse_mitsuba", "alpha_rmse_mitsuba", "flip_mitsuba"])
     if ref_rows:
         write_csv(os.path.join(out, "sweep_references.csv"), ref_rows, REF_COLUMNS)
-    return rows, distance
+    return rows
 
 
 def run_flicker(renderer, scale, ref_spp, out, frames=8, step_px=0.3):
@@ -807,6 +817,8 @@ def main():
     ap.add_argument("--scenes", default="wisps,head,grass,fox,curtain", help="comma-separated subset of scenes")
     ap.add_argument("--sweeps", action="store_true", help="also run the stability sweeps")
     ap.add_argument("--flicker", action="store_true", help="also run the temporal-stability sequence")
+    ap.add_argument("--sweep-names", default=",".join(SWEEP_NAMES),
+                    help="comma-separated sweeps to run (default: all of " + ", ".join(SWEEP_NAMES) + ")")
     ap.add_argument("--sweep-scale", type=float, default=0.25, help="image size of sweeps and flicker (default 0.25)")
     ap.add_argument("--sweep-ref-spp", type=int, default=64, help="reference spp of sweeps and flicker (default 64)")
     ap.add_argument("--flicker-ref-spp", type=int, default=256,
@@ -856,7 +868,8 @@ def main():
         print(f"bench: {time.time() - t_start:.0f} s", file=sys.stderr)
     if a.sweeps:
         t0 = time.time()
-        rows, distance = run_sweeps(renderer, a.sweep_scale, a.sweep_ref_spp, a.out, flip_metric, mitsuba=mitsuba)
+        rows, distance = run_sweeps(renderer, a.sweep_scale, a.sweep_ref_spp, a.out, flip_metric, mitsuba=mitsuba,
+                                    names=a.sweep_names.split(","))
         plots.sweeps(rows, a.out)
         print(f"sweeps: {time.time() - t0:.0f} s", file=sys.stderr)
     if a.flicker:
