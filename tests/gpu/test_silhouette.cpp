@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <vector>
 
 #include "builders.h"
@@ -37,6 +38,9 @@ struct FanCase {
     float taper;       // far-end diameter / apex-end diameter
     glm::vec3 eye;     // the eye (away from the origin: its float rounding is part of the test)
 };
+
+// gtest prints a parameter by its bytes unless told otherwise.
+void PrintTo(const FanCase& c, std::ostream* os) { *os << c.name; }
 
 // Camera frame as frame_constants.cpp builds it (double).
 struct Frame {
