@@ -14,6 +14,7 @@
 // so the image's total alpha is the sum of their areas), one width class per render, no lights, no
 // meshes, alpha = coverage.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -92,9 +93,9 @@ double area(const std::vector<glm::dvec2>& poly) {
     return 0.5 * std::abs(a);
 }
 
-// Exact image area of the lateral surface of the cone frustum a (radius ra) -> b (radius rb), clipped to
-// the image; both ends must be outside the image.
-double silhouette_area(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb) {
+// The two half-planes, in pixel coordinates (a.x + b.y + c >= 0), whose intersection is the image of the
+// lateral surface of the cone frustum a (radius ra) -> b (radius rb): the planes through the eye that touch it.
+std::array<glm::dvec3, 2> silhouette_planes(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb) {
     const double len = glm::length(b - a);
     const glm::dvec3 t = (b - a) / len;
     const double beta = std::atan((rb - ra) / len);
@@ -105,34 +106,27 @@ double silhouette_area(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, d
     const glm::dvec3 u = perp / D, v = glm::cross(t, u);
     const double sa = std::sin(beta), sb = (ra * std::cos(beta) - e * std::sin(beta)) / D;
     const double sc = std::sqrt(1.0 - sa * sa - sb * sb);
-    std::vector<glm::dvec2> poly = {{0.0, 0.0}, {double(fr.w), 0.0}, {double(fr.w), double(fr.h)}, {0.0, double(fr.h)}};
-    for (double sign : {1.0, -1.0}) {
-        const glm::dvec3 n = sa * t + sb * u + sign * sc * v;
-        // n . ray(px, py) is affine in (px, py).
-        const glm::dvec3 o = fr.ray(0.0, 0.0), dx = fr.ray(1.0, 0.0) - o, dy = fr.ray(0.0, 1.0) - o;
-        poly = clip(poly, glm::dvec3(glm::dot(n, dx), glm::dot(n, dy), glm::dot(n, o)));
+    // n . ray(px, py) is affine in (px, py).
+    const glm::dvec3 o = fr.ray(0.0, 0.0), dx = fr.ray(1.0, 0.0) - o, dy = fr.ray(0.0, 1.0) - o;
+    std::array<glm::dvec3, 2> planes;
+    for (int i = 0; i < 2; ++i) {
+        const glm::dvec3 n = sa * t + sb * u + (i == 0 ? 1.0 : -1.0) * sc * v;
+        planes[i] = glm::dvec3(glm::dot(n, dx), glm::dot(n, dy), glm::dot(n, o));
     }
+    return planes;
+}
+
+// Exact image area of the lateral surface of the cone frustum a (radius ra) -> b (radius rb), clipped to
+// the image; both ends must be outside the image.
+double silhouette_area(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb) {
+    std::vector<glm::dvec2> poly = {{0.0, 0.0}, {double(fr.w), 0.0}, {double(fr.w), double(fr.h)}, {0.0, double(fr.h)}};
+    for (const glm::dvec3& p : silhouette_planes(fr, a, ra, b, rb)) poly = clip(poly, p);
     return area(poly);
 }
 
 // Exact per-pixel coverage of the same wedge (the strand's image), added into cov (w x h, row 0 at the top).
 void add_silhouette_coverage(const Frame& fr, glm::dvec3 a, double ra, glm::dvec3 b, double rb, std::vector<double>& cov) {
-    const double len = glm::length(b - a);
-    const glm::dvec3 t = (b - a) / len;
-    const double beta = std::atan((rb - ra) / len);
-    const glm::dvec3 w0 = a - fr.eye;
-    const double e = glm::dot(w0, t);
-    const glm::dvec3 perp = w0 - e * t;
-    const double D = glm::length(perp);
-    const glm::dvec3 u = perp / D, v = glm::cross(t, u);
-    const double sa = std::sin(beta), sb = (ra * std::cos(beta) - e * std::sin(beta)) / D;
-    const double sc = std::sqrt(1.0 - sa * sa - sb * sb);
-    glm::dvec3 planes[2];
-    for (int i = 0; i < 2; ++i) {
-        const glm::dvec3 n = sa * t + sb * u + (i == 0 ? 1.0 : -1.0) * sc * v;
-        const glm::dvec3 o = fr.ray(0.0, 0.0), dx = fr.ray(1.0, 0.0) - o, dy = fr.ray(0.0, 1.0) - o;
-        planes[i] = glm::dvec3(glm::dot(n, dx), glm::dot(n, dy), glm::dot(n, o));
-    }
+    const std::array<glm::dvec3, 2> planes = silhouette_planes(fr, a, ra, b, rb);
     for (uint32_t y = 0; y < fr.h; ++y)
         for (uint32_t x = 0; x < fr.w; ++x) {
             const double X = x, Y = y;
