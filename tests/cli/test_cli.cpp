@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_support.h"
+
 #include "io/image_io.h"
 
 namespace ff {
@@ -22,19 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path binary() {
-    if (const char* d = std::getenv("FF_BIN_DIR")) return fs::path(d) / "apps" / "filiform-render";
-    // Without ctest: the build folder is the parent of this test binary's folder.
-    return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "apps" / "filiform-render";
-}
+using cli_test::quoted;
 
-// Shell-quoted path (built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive).
-std::string quoted(const fs::path& p) {
-    std::string s(1, '\'');
-    s += p.string();
-    s += '\'';
-    return s;
-}
+fs::path binary() { return cli_test::app("filiform-render"); }
 
 struct CliRun {
     int status = -1;
@@ -63,9 +55,7 @@ void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
 class Cli : public ::testing::Test {
 protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("filiform-cli-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
+        dir_ = cli_test::fresh_test_dir("cli");
         fs::create_directories(in());
         fs::create_directories(out());
     }

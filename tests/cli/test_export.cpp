@@ -17,14 +17,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path export_binary() {
-    if (const char* d = std::getenv("FF_BIN_DIR")) return fs::path(d) / "apps" / "filiform-export";
-    return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "apps" / "filiform-export";
-}
 
 std::string read_all(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
@@ -38,20 +35,16 @@ struct ExportRun {
     std::string err;
 };
 
-// Shell-quoted path (built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive).
-std::string q(const fs::path& p) {
-    std::string s(1, '\'');
-    s += p.string();
-    s += "' ";
-    return s;
-}
+// Quoted and followed by a space, to chain arguments.
+std::string q(const fs::path& p) { return ff::cli_test::quoted(p) + ' '; }
 
 ExportRun run_export(const fs::path& dir, const std::string& args) {
     fs::path err = dir / "stderr.txt";
-    std::string cmd = q(export_binary());
+    std::string cmd = ff::cli_test::quoted(ff::cli_test::app("filiform-export"));
+    cmd += ' ';
     cmd += args;
     cmd += " 2>";
-    cmd += q(err);
+    cmd += ff::cli_test::quoted(err);
     cmd += ">/dev/null";
     int rc = std::system(cmd.c_str());
     return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_all(err)};
@@ -128,9 +121,7 @@ Export read_export(const fs::path& p) {
 class Export_ : public ::testing::Test {
 protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("filiform-export-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
+        dir_ = ff::cli_test::fresh_test_dir("export");
         fs::create_directories(dir_ / "out");
     }
     void TearDown() override {

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_support.h"
+
 #include "io/image_io.h"
 
 namespace ff {
@@ -20,17 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path build_dir() {
-    if (const char* d = std::getenv("FF_BIN_DIR")) return d;
-    return fs::read_symlink("/proc/self/exe").parent_path().parent_path();
-}
-
-std::string shell_quote(const fs::path& p) {
-    std::string s(1, '\'');
-    s += p.string();
-    s += '\'';
-    return s;
-}
+using cli_test::quoted;
 
 std::string slurp(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
@@ -59,9 +51,7 @@ struct ViewerRun {
 class Viewer : public ::testing::Test {
 protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("filiform-view-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
+        dir_ = ff::cli_test::fresh_test_dir("view");
         fs::create_directories(dir_ / "xdg");
         fs::permissions(dir_ / "xdg", fs::perms::owner_all);
         std::ofstream(dir_ / "scene.json") << small_scene;
@@ -76,10 +66,10 @@ protected:
     // do not race for the same free display.
     ViewerRun run(const std::string& binary, const std::string& args, bool x11) {
         fs::path err = dir_ / "stderr.txt";
-        std::string cmd = "cd " + shell_quote(dir_) + " && ";
+        std::string cmd = "cd " + quoted(dir_) + " && ";
         if (x11) cmd += "xvfb-run -a -n " + std::to_string(100 + getpid() % 800) + " ";
-        cmd += "env FF_VALIDATION=1 XDG_RUNTIME_DIR=" + shell_quote(dir_ / "xdg") + " " +
-               shell_quote(build_dir() / "apps" / binary) + " " + args + " 2>" + shell_quote(err) + " >/dev/null";
+        cmd += "env FF_VALIDATION=1 XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
+               quoted(cli_test::app(binary.c_str())) + " " + args + " 2>" + quoted(err) + " >/dev/null";
         int raw = std::system(cmd.c_str());
         ViewerRun r;
         r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
