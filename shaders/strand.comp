@@ -72,10 +72,7 @@ void draw_segment(uint s) {
     if (!(widen > 0.0)) return;               // an empty slot of the draw list
     P0.w *= widen;
     P1.w *= widen;
-    vec3 d3 = P1.xyz - P0.xyz;
-    float len3 = length(d3);
-    if (!(len3 > 0.0)) return;
-    vec3 t = d3 / len3;
+    if (!(length(P1.xyz - P0.xyz) > 0.0)) return;  // a degenerate segment covers nothing
 
     vec3 s0 = camera_project(cam, P0.xyz), s1 = camera_project(cam, P1.xyz);
     if (s0.z <= NEAR || s1.z <= NEAR) return;  // segments crossing the camera plane are not drawn
