@@ -29,8 +29,13 @@ static const char* usage =
     "                           everything ray traced, strands as cylinders, exact shadows)\n"
     "  --spp N                  reference samples per pixel, a square: 1, 4, 16, ... 1024 (default 16)\n"
     "  --surface-spp N          blend method: surface samples per pixel per axis (default 1)\n"
-    "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32, at most 128)\n"
-    "  --fragment-budget MIB    fragment node pool budget (default 256, capped by the device)\n"
+    "  --visibility V           lists (default: per-pixel linked lists sorted back to front, Eq. 13.5),\n"
+    "                           mask (screen tiles resolved front to back with sub-pixel coverage\n"
+    "                           masks: the A-buffer) or independent (the same tiles, Eq. 13.5)\n"
+    "  --max-per-pixel K        lists: fragments sorted exactly per pixel; independent: fragments blended\n"
+    "                           exactly front to back; farther ones are merged (default 32, at most 128)\n"
+    "  --fragment-budget MIB    tile entries' (lists: fragment pool's) memory budget (default 256, capped\n"
+    "                           by the device)\n"
     "  --hair-shadows MODE      binary (the seed's composite buffer, default: hair is an opaque occluder),\n"
     "                           dom (deep opacity maps: fractional hair shadows) or none\n"
     "  --dom-layers N           deep opacity layers (default 4)\n"
@@ -81,7 +86,12 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
           << ", \"strands\": " << s.strands << ", \"segments\": " << s.segments << ",\n  \"fragments\": " << s.fragments
           << ", \"depth_culled\": " << s.depth_culled << ", \"pool_overflow\": " << s.pool_overflow
           << ", \"pixel_overflow\": " << s.pixel_overflow << ", \"max_list\": " << s.max_list << ",\n  \"bands\": "
-          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << ",\n  \"lod\": {\"strands\": "
+          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes
+          << ",\n  \"visibility\": \"" << s.visibility << "\", \"visibility_bytes\": " << s.visibility_bytes
+          << ", \"tiles\": " << s.tiles << ", \"tile_entries\": " << s.tile_entries << ", \"tile_batches\": "
+          << s.tile_batches << ", \"pixels_done\": " << s.pixels_done << ", \"tiles_done\": " << s.tiles_done
+          << ", \"hidden\": " << s.hidden << ", \"entry_overflow\": " << s.entry_overflow
+          << ",\n  \"lod\": {\"strands\": "
           << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
           << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";
         if (!f) return fail(path + ": write failed");
@@ -181,6 +191,13 @@ int main(int argc, char** argv) {
             else if (m == "wboit") settings.method = Method::wboit;
             else if (m == "raytrace") settings.method = Method::raytrace;
             else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got '" + m + "'");
+        } else if (a == "--visibility") {
+            const char* v = value();
+            std::string m = v ? v : "";
+            if (m == "mask") settings.visibility = Visibility::mask;
+            else if (m == "independent") settings.visibility = Visibility::independent;
+            else if (m == "lists") settings.visibility = Visibility::lists;
+            else return bad("--visibility: expects mask, independent or lists, got '" + m + "'");
         } else if (a == "--max-per-pixel") {
             if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
         } else if (a == "--fragment-budget") {
@@ -307,7 +324,17 @@ int main(int argc, char** argv) {
             (settings.hair_shadows && settings.hair_shadow_mode == HairShadowMode::dom
                  ? std::string("every strand, thinned in the deep-opacity walk")
                  : std::string("full detail (the binary buffer is not coverage-based)")));
-    if (stats.segments > 0) {
+    if (stats.segments > 0 && stats.visibility != "lists" && settings.method != Method::raytrace) {
+        say("  tiles: " + std::to_string(stats.tile_entries) + " entries in " + std::to_string(stats.tiles) +
+            " tiles (" + std::to_string(stats.pool_bytes >> 20) + " MiB, " + std::to_string(stats.bands) +
+            " band(s), " + std::to_string(stats.tile_batches) + " batches); " + std::to_string(stats.fragments) +
+            " fragments, " + std::to_string(stats.depth_culled) + " behind surfaces, " + std::to_string(stats.hidden) +
+            " hidden; " + std::to_string(stats.pixels_done) + " pixels and " + std::to_string(stats.tiles_done) +
+            " tiles stopped early");
+        if (stats.entry_overflow)
+            std::fprintf(stderr, "filiform-render: warning: %llu tile entr(ies) dropped: a single row of tiles exceeds "
+                         "the entry buffer (raise --fragment-budget)\n", (unsigned long long)stats.entry_overflow);
+    } else if (stats.segments > 0) {
         say("  fragments: " + std::to_string(stats.fragments) + " stored (" + std::to_string(stats.pool_bytes >> 20) +
             " MiB pool, " + std::to_string(stats.bands) + " band(s)), " + std::to_string(stats.depth_culled) +
             " behind surfaces, longest list " + std::to_string(stats.max_list));

@@ -33,83 +33,28 @@ layout(push_constant) uniform Push {
 
 #include "strand_geometry.glsl"
 
-const float NEAR = 1e-4;
-
-vec2 screen_dir(vec2 a, vec2 b, vec2 fallback) {
-    vec2 d = b - a;
-    float l = length(d);
-    return l > 1e-7 ? d / l : fallback;
-}
-
-// Joint edge at screen point s between screen directions din and dout: unit normal (on dout's left) and
-// half length, for a strand of the given diameter there (its exact silhouette half width across the
-// edge's normal, camera.glsl). Both segments meeting at a joint compute it from the same inputs, so they
-// build a bit-identical shared edge.
-void joint(vec2 din, vec2 dout, float diameter, vec3 s, out vec2 n, out float m) {
-    vec2 bis = din + dout;
-    float bl = length(bis);
-    if (bl < 1e-4) {  // folds back on itself: a plain butt edge
-        n = vec2(-dout.y, dout.x);
-        m = camera_strand_half_width(frame.camera, diameter, s, n);
-        return;
-    }
-    bis /= bl;
-    n = vec2(-bis.y, bis.x);
-    // cos of half the turn angle. Mitres are limited to 4 half widths.
-    float c = sqrt(max(0.5 * (1.0 + dot(din, dout)), 0.0));
-    m = camera_strand_half_width(frame.camera, diameter, s, n) / max(c, 0.25);
-}
+#include "strand_raster.glsl"
 
 void draw_segment(uint s) {
     GpuCamera cam = frame.camera;
-    GpuDrawSegment seg = segments[s];
-    uint ip, i0, i1, in_;
-    draw_points(seg, ip, i0, i1, in_);
-    bool root = (seg.v.y & FF_SEG_ROOT) != 0u;
-    bool tip = (seg.v.y & FF_SEG_TIP) != 0u;
-    vec4 P0 = points[i0], P1 = points[i1];
-    float widen = uintBitsToFloat(seg.v.w);  // level of detail: kept strands are widened
-    if (!(widen > 0.0)) return;               // an empty slot of the draw list
-    P0.w *= widen;
-    P1.w *= widen;
-    if (!(length(P1.xyz - P0.xyz) > 0.0)) return;  // a degenerate segment covers nothing
-
-    vec3 s0 = camera_project(cam, P0.xyz), s1 = camera_project(cam, P1.xyz);
-    if (s0.z <= NEAR || s1.z <= NEAR) return;  // segments crossing the camera plane are not drawn
-
-    // Neighbours (for mitred joints), and smooth tangents.
-    vec3 sp = s0, sn = s1;
-    if (!root) sp = camera_project(cam, points[ip].xyz);
-    if (!tip) sn = camera_project(cam, points[in_].xyz);
-
-    vec2 a = screen_dir(s0.xy, s1.xy, vec2(1.0, 0.0));
-    vec2 perp = vec2(-a.y, a.x);
-    // The silhouette's exact half widths across the segment (camera.glsl); interior joints take theirs
-    // across the mitre.
-    float h0 = camera_strand_half_width(cam, P0.w, s0, perp);
-    float h1 = camera_strand_half_width(cam, P1.w, s1, perp);
-    vec2 n0 = perp, n1 = perp;
-    float m0 = h0, m1 = h1;
-    if (!root && sp.z > NEAR) joint(screen_dir(sp.xy, s0.xy, a), a, P0.w, s0, n0, m0);
-    if (!tip && sn.z > NEAR) joint(a, screen_dir(s1.xy, sn.xy, a), P1.w, s1, n1, m1);
-    // Round ends (README "Conventions"): the root and tip are balls of the strand's diameter, whose image
-    // is (to first order) the ellipse with support r |J^T n| in every screen direction n; the cap is its
-    // half beyond the end edge: half width across, and along the segment its extent in that direction.
-    float cap0 = root ? camera_strand_half_width(cam, P0.w, s0, -a) : 0.0;
-    float cap1 = tip ? camera_strand_half_width(cam, P1.w, s1, a) : 0.0;
-    Footprint f = segment_footprint(s0.xy, s1.xy, n0, m0, n1, m1, h0, h1, cap0, cap1);
-
+    SegmentRaster r;
+    if (!segment_raster(s, r)) return;
+    Footprint f = r.f;
     vec2 lo, hi;
     footprint_bounds(f, lo, hi);
     int x0 = max(int(floor(lo.x)), 0), x1 = min(int(floor(hi.x)), int(cam.size.x) - 1);
     int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
     if (x0 > x1 || y0 > y1) return;
+    uint i0 = r.i0, i1 = r.i1;
+    vec4 P0 = r.P0, P1 = r.P1;
+    vec3 s0 = r.s0, s1 = r.s1;
+    vec2 a = r.a, perp = vec2(-a.y, a.x);
 
     vec4 c0 = colors[i0], c1 = colors[i1];
     vec3 I0 = intensity[i0].rgb, I1 = intensity[i1].rgb;
 
-    float slen = length(s1.xy - s0.xy);
-    float reach = max(max(m0, m1), max(cap0, cap1)) + 0.75;  // > half the pixel diagonal
+    float slen = r.slen;
+    float reach = r.reach + 0.75;  // > half the pixel diagonal
     uint culled = 0u;
     for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
@@ -129,8 +74,7 @@ void draw_segment(uint s) {
                 if (A > 0.0) {
                     // Screen parameter -> segment parameter (perspective-correct), then the
                     // distance along this pixel's primary ray.
-                    float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
-                    tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
+                    tt = segment_param(r, c);
                     depth = length(mix(P0.xyz, P1.xyz, tt) - cam.eye.xyz);
                     if (depth >= surface_depth[pix]) {
                         culled++;

@@ -68,16 +68,23 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->shadow_ = std::move(shadow);
     FF_TRY(surface, SurfacePass::create(ctx, rq));
     r->surface_ = std::move(surface);
-    FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h));
+    const bool lists = settings.visibility == Visibility::lists;
+    FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h, lists));
     r->strands_ = std::move(strands);
+    if (!lists) {
+        FF_TRY(tiles, TilePass::create(ctx, w, h, settings.fragment_budget));
+        r->tiles_ = std::move(tiles);
+    }
     if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
     if (settings.lod) {
         if (!(settings.lod_px > 0.0f) || settings.lod_px > 64.0f) return fail("lod-px: must be in (0, 64]");
         FF_TRY(lod, LodPass::create(ctx, *r->gpu_));
         r->lod_ = std::move(lod);
     }
-    FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
-    r->resolve_ = std::move(resolve);
+    if (lists) {
+        FF_TRY(resolve, ResolvePass::create(ctx, settings.method == Method::zbuffer ? 1u : settings.max_per_pixel));
+        r->resolve_ = std::move(resolve);
+    }
     FF_TRY(timer, vk::Timer::create(ctx, 8 + 2 * h));
     r->timer_ = std::move(timer);
 
@@ -265,16 +272,58 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
                              timer_.end(cmd);
                          }});
     }
-    band_steps(steps);
+    const DrawList* hair_list = settings_.hair ? camera_list() : nullptr;
+    std::vector<TileBand> tile_bands;
+    if (tiles_) {
+        // Tiled visibility: count the tiles' entries, cut the frame into bands that fit (one when the
+        // budget allows), then bin and resolve each band.
+        steps.push_back({"strands.bin", [&](VkCommandBuffer cmd) {
+                             timer_.begin(cmd, "strands.bin");
+                             tiles_->record_count(cmd, frame_, *gpu_, hair_list, hair_method());
+                             timer_.end(cmd);
+                         }});
+        run_steps(steps);
+        steps.clear();
+        FF_TRY(planned, tiles_->plan(*ctx_));
+        tile_bands = std::move(planned);
+        const uint32_t vis = settings_.visibility == Visibility::mask ? FF_VIS_MASK : FF_VIS_INDEPENDENT;
+        const uint32_t k = settings_.method == Method::blend ? settings_.max_per_pixel : 0xffffffffu;
+        for (const TileBand& band : tile_bands) {
+            steps.push_back({"strands.bin", [&, band](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "strands.bin");
+                                 tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity, surface_color_,
+                                                     surface_depth_, out_color_, out_depth_, band, hair_method(), vis,
+                                                     k, true, false, false);
+                                 timer_.end(cmd);
+                             }});
+            if (settings_.method == Method::blend || settings_.method == Method::unsorted)
+                steps.push_back({"strands.sort", [&, band](VkCommandBuffer cmd) {
+                                     timer_.begin(cmd, "strands.sort");
+                                     tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity,
+                                                         surface_color_, surface_depth_, out_color_, out_depth_, band,
+                                                         hair_method(), vis, k, false, false, true);
+                                     timer_.end(cmd);
+                                 }});
+            steps.push_back({"strands.tile", [&, band](VkCommandBuffer cmd) {
+                                 timer_.begin(cmd, "strands.tile");
+                                 tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity, surface_color_,
+                                                     surface_depth_, out_color_, out_depth_, band, hair_method(), vis,
+                                                     k, false, true, false);
+                                 timer_.end(cmd);
+                             }});
+        }
+    } else {
+        band_steps(steps);
+    }
     run_steps(steps);
     mesh_shadows_valid_ = settings_.cache_shadows;
     hair_shadows_valid_ = settings_.cache_shadows;
 
     // Did a band overflow the node pool? Then split the frame finer and build the lists again
     // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
-    auto* counters = static_cast<const uint32_t*>(strands_.stats.mapped);
+    auto* counters = tiles_ ? nullptr : static_cast<const uint32_t*>(strands_.stats.mapped);
     uint32_t retries = 0;
-    while (true) {
+    while (!tiles_) {
         uint64_t worst = 0;
         for (uint32_t b = 0; b < bands_; ++b) worst = std::max<uint64_t>(worst, counters[b * FF_STAT_COUNT + FF_STAT_FRAGMENTS]);
         if (worst <= strands_.capacity || bands_ >= h) break;
@@ -307,9 +356,12 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         stats->triangles = gpu_->triangle_count;
         stats->strands = gpu_->strand_count;
         stats->segments = gpu_->segment_count;
-        stats->bands = bands_;
         stats->retries = retries;
-        stats->pool_bytes = strands_.nodes.size;
+        switch (settings_.visibility) {
+            case Visibility::mask: stats->visibility = "mask"; break;
+            case Visibility::independent: stats->visibility = "independent"; break;
+            case Visibility::lists: stats->visibility = "lists"; break;
+        }
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
             stats->lod_strands = c.strands;
@@ -321,7 +373,27 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
             stats->lod_strands = gpu_->drawn_strand_count;
             stats->lod_segments = gpu_->segment_count;
         }
-        for (uint32_t b = 0; b < bands_; ++b) {
+        if (tiles_) {
+            const uint32_t* c = tiles_->counters();
+            stats->bands = uint32_t(tile_bands.size());
+            stats->fragments = c[FF_STAT_FRAGMENTS];
+            stats->depth_culled = c[FF_STAT_DEPTH_CULLED];
+            stats->pixel_overflow = c[FF_STAT_PIXEL_OVERFLOW];
+            stats->tiles = c[FF_STAT_TILES];
+            stats->tile_entries = c[FF_STAT_TILE_ENTRIES];
+            stats->tile_batches = c[FF_STAT_BATCHES];
+            stats->pixels_done = c[FF_STAT_PIXELS_DONE];
+            stats->tiles_done = c[FF_STAT_TILES_DONE];
+            stats->hidden = c[FF_STAT_HIDDEN];
+            stats->entry_overflow = c[FF_STAT_ENTRY_OVERFLOW];
+            stats->pool_bytes = tiles_->entries.size;
+            stats->visibility_bytes = tiles_->bytes();
+        } else {
+            stats->bands = bands_;
+            stats->pool_bytes = strands_.nodes.size;
+            stats->visibility_bytes = strands_.nodes.size + strands_.heads.size + strands_.stats.size;
+        }
+        for (uint32_t b = 0; counters && b < bands_; ++b) {
             const uint32_t* c = counters + b * FF_STAT_COUNT;
             stats->fragments += std::min<uint64_t>(c[FF_STAT_FRAGMENTS], strands_.capacity);
             stats->pool_overflow += c[FF_STAT_POOL_OVERFLOW];

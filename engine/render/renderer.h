@@ -1,6 +1,7 @@
 // One frame of filiform, as a short sequence of passes (README "How a frame is made"):
 //   [shadow.mesh -> shadow.hair (-> shadow.opacity) -> shadow.composite]  first frame
-//   surface -> lod -> strands.shade -> [strands -> resolve] per band       every frame
+//   surface -> lod -> strands.shade -> strands.bin -> strands.tile per band  every frame
+//   (lists visibility: ... strands.shade -> [strands -> resolve] per band)
 // The CLI, the viewer and the tests all render through this class.
 #pragma once
 
@@ -10,6 +11,7 @@
 #include "render/resolve_pass.h"
 #include "render/shadow_pass.h"
 #include "render/strand_pass.h"
+#include "render/tile_pass.h"
 #include "render/lod_pass.h"
 #include "render/raytrace_pass.h"
 #include "render/surface_pass.h"
@@ -53,7 +55,8 @@ private:
     ShadowPass shadow_;
     SurfacePass surface_;
     StrandPass strands_;
-    ResolvePass resolve_;
+    ResolvePass resolve_;             // lists visibility only
+    std::optional<TilePass> tiles_;   // tiled visibility (mask, independent)
     std::optional<RaytracePass> raytrace_;  // created on first use of Method::raytrace
     std::optional<LodPass> lod_;            // with settings.lod
     const DrawList* camera_list() const;    // the camera's draw list: the LOD pass's, or the full one

@@ -22,6 +22,13 @@ enum class HairShadowMode { binary, dom };
 // reference (everything ray traced, strands as cylinders, supersampled, exact shadows).
 enum class Method { blend, unsorted, zbuffer, wboit, raytrace };
 
+// How the strands' fragments are resolved (README "Strand visibility"). mask: screen tiles resolved
+// front to back with sub-pixel coverage masks (the A-buffer: a strand hides exactly the part of the
+// pixel it covers). independent: the same tiles, each fragment's coverage independent of the others
+// (the seed's Eq. 13.5). lists: the seed pipeline as first built, per-pixel linked lists sorted and
+// blended back to front (Eq. 13.5; the baseline).
+enum class Visibility { mask, independent, lists };
+
 struct RenderSettings {
     Method method = Method::blend;
     uint32_t raytrace_spp = 16;      // reference: samples per pixel, a square (1, 4, 16, ..., 1024)
@@ -29,8 +36,10 @@ struct RenderSettings {
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
-    uint32_t max_per_pixel = 32;     // fragments sorted exactly per pixel (1..128); farther ones are merged
-    uint64_t fragment_budget = 256ull << 20;  // bytes for the fragment node pool (capped by the device)
+    Visibility visibility = Visibility::lists;  // the fastest on lavapipe, measured (README "Strand visibility")
+    uint32_t max_per_pixel = 32;     // lists: fragments sorted exactly per pixel (1..128), farther ones merged;
+                                     // independent: fragments blended exactly (front to back), the rest merged
+    uint64_t fragment_budget = 256ull << 20;  // bytes for the tile entries / fragment node pool (capped by the device)
     // Shadow biases, in shadow texels (README "Shadows"): meshes move the lookup point along the
     // normal and subtract a depth bias; strands subtract a depth bias only.
     float mesh_normal_offset = 1.5f;
@@ -74,6 +83,16 @@ struct FrameStats {
     uint32_t bands = 1;                  // screen bands the strand pass was split into
     uint64_t pool_bytes = 0;             // size of the fragment node pool
     uint32_t retries = 0;                // strand passes re-run with more bands after an overflow
+    // Tiled visibility (README "Strand visibility").
+    std::string visibility;              // "mask", "independent" or "lists"
+    uint64_t tiles = 0;                  // tiles with at least one entry
+    uint64_t tile_entries = 0;           // (segment, tile) entries binned
+    uint64_t tile_batches = 0;           // batches of entries resolved (FF_TILE_BATCH or fewer each)
+    uint64_t pixels_done = 0;            // pixels that stopped early (mask full / transmittance negligible)
+    uint64_t tiles_done = 0;             // tiles that stopped before their last entry
+    uint64_t hidden = 0;                 // mask: fragments whose samples were all covered already
+    uint64_t entry_overflow = 0;         // entries dropped: one tile row exceeded the entry buffer
+    uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
     // Level of detail, camera view and all light views summed (drawn / culled / thinned strands,
     // drawn / simplified-away segments).
     uint64_t lod_strands = 0, lod_culled = 0, lod_thinned = 0, lod_segments = 0, lod_simplified = 0;

@@ -7,8 +7,13 @@
 namespace ff {
 
 Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
-                                      uint32_t max_bands) {
+                                      uint32_t max_bands, bool lists) {
     StrandPass p;
+    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    FF_TRY(shade, vk::Pipeline::compute(ctx, "hair_shade.comp", types, sizeof(uint32_t)));
+    p.shade_ = std::move(shade);
+    if (!lists) return p;  // shading only: the tiled visibility (tile_pass.h) draws the strands
     p.width = width;
     p.height = height;
     p.max_bands = max_bands;
@@ -25,14 +30,8 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.heads = std::move(h);
     p.nodes = std::move(n);
     p.stats = std::move(s);
-    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
     p.pipeline_ = std::move(pipe);
-    types.resize(1);
-    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    FF_TRY(shade, vk::Pipeline::compute(ctx, "hair_shade.comp", types, sizeof(uint32_t)));
-    p.shade_ = std::move(shade);
     return p;
 }
 

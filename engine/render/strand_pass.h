@@ -13,8 +13,9 @@ namespace ff {
 
 class StrandPass {
 public:
+    // lists: make the per-pixel lists (false: only the shading, for the tiled visibility).
     static Result<StrandPass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
-                                     uint32_t max_bands);
+                                     uint32_t max_bands, bool lists = true);
     // Clears the band's list heads and counters and builds its lists. stats_slot selects this band's
     // FF_STAT_COUNT counters in `stats`.
     // list: the camera's draw list; nullptr draws no hair (the band is still cleared).

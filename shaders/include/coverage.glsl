@@ -42,20 +42,22 @@ float edge_integral(vec2 a, vec2 b) {
 struct Footprint {
     vec2 q0, q1, q2, q3;
     bool cap0, cap1;
-    vec2 c0[3];  // root cap arc (from q3 to q0)
-    vec2 c1[3];  // tip cap arc (from q1 to q2)
+    vec2 c00, c01, c02;  // root cap arc (from q3 to q0)
+    vec2 c10, c11, c12;  // tip cap arc (from q1 to q2)
+    // (Members, not arrays: lavapipe keeps a struct's arrays in memory, and every coverage test read them.)
 };
 
 // Radius factor that gives the 5-point half-polygon (at 0, 45, 90, 135, 180 degrees) the area of
 // the half-ellipse it stands for: sin(45)(rho + rho^2) = pi / 2.
 #define FF_CAP_RHO 1.0720950
 
-void cap_arc(vec2 centre, vec2 across, vec2 along, float half_across, float half_along, out vec2 arc[3]) {
+void cap_arc(vec2 centre, vec2 across, vec2 along, float half_across, float half_along, out vec2 a0, out vec2 a1,
+             out vec2 a2) {
     // From +across through +along to -across.
     const float c45 = 0.70710678;
-    arc[0] = centre + FF_CAP_RHO * (half_across * c45 * across + half_along * c45 * along);
-    arc[1] = centre + FF_CAP_RHO * (half_along * along);
-    arc[2] = centre + FF_CAP_RHO * (-half_across * c45 * across + half_along * c45 * along);
+    a0 = centre + FF_CAP_RHO * (half_across * c45 * across + half_along * c45 * along);
+    a1 = centre + FF_CAP_RHO * (half_along * along);
+    a2 = centre + FF_CAP_RHO * (-half_across * c45 * across + half_along * c45 * along);
 }
 
 // Builds the footprint of a segment from screen points s0 -> s1 with half widths h0, h1 (pixels).
@@ -75,8 +77,8 @@ Footprint segment_footprint(vec2 s0, vec2 s1, vec2 n0, float m0, vec2 n1, float 
     f.q3 = s0 - n0 * m0;
     f.cap0 = cap0 > 0.0;
     f.cap1 = cap1 > 0.0;
-    cap_arc(s1, perp, a, h1, cap1, f.c1);
-    cap_arc(s0, -perp, -a, h0, cap0, f.c0);
+    cap_arc(s1, perp, a, h1, cap1, f.c10, f.c11, f.c12);
+    cap_arc(s0, -perp, -a, h0, cap0, f.c00, f.c01, f.c02);
     return f;
 }
 
@@ -87,12 +89,12 @@ float footprint_coverage(Footprint f, vec2 pixel) {
     float area = abs(a);
     // Each cap is a polygon of its own, closed along the quad edge it shares (disjoint interiors).
     if (f.cap1) {
-        vec2 p0 = f.c1[0] - pixel, p1 = f.c1[1] - pixel, p2 = f.c1[2] - pixel;
+        vec2 p0 = f.c10 - pixel, p1 = f.c11 - pixel, p2 = f.c12 - pixel;
         area += abs(edge_integral(q1, p0) + edge_integral(p0, p1) + edge_integral(p1, p2) + edge_integral(p2, q2) +
                     edge_integral(q2, q1));
     }
     if (f.cap0) {
-        vec2 p0 = f.c0[0] - pixel, p1 = f.c0[1] - pixel, p2 = f.c0[2] - pixel;
+        vec2 p0 = f.c00 - pixel, p1 = f.c01 - pixel, p2 = f.c02 - pixel;
         area += abs(edge_integral(q3, p0) + edge_integral(p0, p1) + edge_integral(p1, p2) + edge_integral(p2, q0) +
                     edge_integral(q0, q3));
     }
@@ -104,12 +106,12 @@ void footprint_bounds(Footprint f, out vec2 lo, out vec2 hi) {
     lo = min(min(f.q0, f.q1), min(f.q2, f.q3));
     hi = max(max(f.q0, f.q1), max(f.q2, f.q3));
     if (f.cap0) {
-        lo = min(lo, min(min(f.c0[0], f.c0[1]), f.c0[2]));
-        hi = max(hi, max(max(f.c0[0], f.c0[1]), f.c0[2]));
+        lo = min(lo, min(min(f.c00, f.c01), f.c02));
+        hi = max(hi, max(max(f.c00, f.c01), f.c02));
     }
     if (f.cap1) {
-        lo = min(lo, min(min(f.c1[0], f.c1[1]), f.c1[2]));
-        hi = max(hi, max(max(f.c1[0], f.c1[1]), f.c1[2]));
+        lo = min(lo, min(min(f.c10, f.c11), f.c12));
+        hi = max(hi, max(max(f.c10, f.c11), f.c12));
     }
 }
 

@@ -160,13 +160,55 @@ FF_STRUCT(GpuFragment) {
 };
 #define FF_NIL 0xffffffffu
 
-// Counters written by the strand and resolve passes (one uvec4 array, read back for --stats).
-#define FF_STAT_FRAGMENTS 0      // fragments produced (stored or not)
+// Counters written by the strand visibility passes (one uint array, read back for --stats).
+#define FF_STAT_FRAGMENTS 0      // fragments produced (stored or not; tiles: evaluated in front of the surface)
 #define FF_STAT_POOL_OVERFLOW 1  // fragments that did not fit the node pool
 #define FF_STAT_PIXEL_OVERFLOW 2 // pixels with more fragments than the per-pixel limit (tail merged)
 #define FF_STAT_MAX_LIST 3       // longest per-pixel list
 #define FF_STAT_DEPTH_CULLED 4   // fragments behind the hairless surface
-#define FF_STAT_COUNT 8
+#define FF_STAT_TILE_ENTRIES 5   // tiles: (segment, tile) entries binned
+#define FF_STAT_TILES 6          // tiles: tiles with at least one entry
+#define FF_STAT_BATCHES 7        // tiles: batches resolved
+#define FF_STAT_PIXELS_DONE 8    // tiles: pixels that stopped early (mask full / transmittance below FF_TILE_DONE_T)
+#define FF_STAT_TILES_DONE 9     // tiles: tiles that stopped before their last entry (every pixel done)
+#define FF_STAT_HIDDEN 10        // tiles, mask visibility: fragments whose samples were all covered already
+#define FF_STAT_ENTRY_OVERFLOW 11 // tiles: entries dropped because one tile row exceeded the entry buffer
+#define FF_STAT_COUNT 16
+
+// Tiled strand visibility (strand_bin.comp, strand_scan.comp, strand_tile.comp; README "Strand
+// visibility"). The screen is cut into FF_STRAND_TILE-pixel square tiles; each segment is binned into
+// the tiles its footprint reaches, with a depth key; each tile is one workgroup that sorts its entries
+// in place and resolves them front to back, FF_TILE_BATCH at a time.
+#define FF_STRAND_TILE 8
+#define FF_TILE_BATCH 64       // = FF_STRAND_TILE^2: one entry per invocation
+#define FF_TILE_FRAGMENTS 1024  // fragments one batch stores in workgroup memory
+#define FF_SCAN_GROUP 256
+// Visibility inside a pixel (RenderSettings::visibility): sub-pixel coverage masks (the A-buffer) or the
+// seed's independent coverage (Eq. 13.5, front to back).
+#define FF_VIS_MASK 0u
+#define FF_VIS_INDEPENDENT 1u
+// Independent visibility stops a pixel once its transmittance is below this (what is behind changes
+// the pixel by less than this times its intensity).
+#define FF_TILE_DONE_T (1.0 / 1024.0)
+// strand_bin.comp's two walks.
+#define FF_BIN_COUNT 0u
+#define FF_BIN_WRITE 1u
+
+// Push constants of the three tiled passes.
+FF_STRUCT(GpuTilePush) {
+    uint segment_count;  // draw-list slots
+    uint tiles_x;
+    uint tiles_y;
+    uint row0;           // this band's tile rows: [row0, row1)
+    uint row1;
+    uint base;           // entry index of the band's first entry (its entries are stored from 0)
+    uint capacity;       // entries the entry buffer holds
+    uint method;         // FF_HAIR_*
+    uint visibility;     // FF_VIS_*
+    uint max_per_pixel;  // independent visibility: fragments blended exactly, the rest merged behind them
+    uint mode;           // strand_bin.comp: FF_BIN_*
+    uint unused;
+};
 
 // Triangles, global ids: 3 consecutive vec4 positions (w of the first = mesh index) and 3 normals.
 // Per mesh: albedo.
@@ -182,6 +224,7 @@ static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuHairMaterial) == 48);
 static_assert(sizeof(GpuFragment) == 16);
 static_assert(sizeof(GpuDrawSegment) == 16);
+static_assert(sizeof(GpuTilePush) == 48);
 }  // namespace ff::gpu
 #endif
 

@@ -32,12 +32,12 @@ void main() {
         f.q1 = cases[b].zw;
         f.q2 = cases[b + 1u].xy;
         f.q3 = cases[b + 1u].zw;
-        f.c0[0] = cases[b + 2u].xy;
-        f.c0[1] = cases[b + 2u].zw;
-        f.c0[2] = cases[b + 3u].xy;
-        f.c1[0] = cases[b + 3u].zw;
-        f.c1[1] = cases[b + 4u].xy;
-        f.c1[2] = cases[b + 4u].zw;
+        f.c00 = cases[b + 2u].xy;
+        f.c01 = cases[b + 2u].zw;
+        f.c02 = cases[b + 3u].xy;
+        f.c10 = cases[b + 3u].zw;
+        f.c11 = cases[b + 4u].xy;
+        f.c12 = cases[b + 4u].zw;
         f.cap0 = cases[b + 5u].x != 0.0;
         f.cap1 = cases[b + 5u].y != 0.0;
         pixel = cases[b + 5u].zw;
@@ -49,8 +49,8 @@ void main() {
     }
     results[b] = vec4(f.q0, f.q1);
     results[b + 1u] = vec4(f.q2, f.q3);
-    results[b + 2u] = vec4(f.c0[0], f.c0[1]);
-    results[b + 3u] = vec4(f.c0[2], f.c1[0]);
-    results[b + 4u] = vec4(f.c1[1], f.c1[2]);
+    results[b + 2u] = vec4(f.c00, f.c01);
+    results[b + 3u] = vec4(f.c02, f.c10);
+    results[b + 4u] = vec4(f.c11, f.c12);
     results[b + 5u] = vec4(f.cap0 ? 1.0 : 0.0, f.cap1 ? 1.0 : 0.0, footprint_coverage(f, pixel), 0.0);
 }

@@ -1,0 +1,156 @@
+#include "render/tile_pass.h"
+
+#include <algorithm>
+
+#include "ff_shared.h"
+
+namespace ff {
+
+namespace {
+constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+constexpr VkDescriptorType kUniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+}  // namespace
+
+Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes) {
+    TilePass p;
+    p.width = width;
+    p.height = height;
+    p.tiles_x = (width + FF_STRAND_TILE - 1) / FF_STRAND_TILE;
+    p.tiles_y = (height + FF_STRAND_TILE - 1) / FF_STRAND_TILE;
+    const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    p.budget_entries = std::min<uint64_t>(budget_bytes, range) / sizeof(glm::uvec2);
+    p.budget_entries = std::min<uint64_t>(p.budget_entries, 0xfffffff0u);
+    if (p.budget_entries < 4096) return fail("fragment budget: at least 32 KiB is needed for the tile entries");
+    const uint64_t tiles = uint64_t(p.tiles_x) * p.tiles_y;
+    FF_TRY(c, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry counts"));
+    FF_TRY(o, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry offsets"));
+    FF_TRY(u, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry cursors"));
+    FF_TRY(r, vk::Buffer::create(ctx, uint64_t(p.tiles_y) * 4, 0, vk::Memory::host, "tile row totals"));
+    FF_TRY(e, vk::Buffer::create(ctx, 4096 * sizeof(glm::uvec2), 0, vk::Memory::gpu, "tile entries"));
+    FF_TRY(s, vk::Buffer::create(ctx, FF_STAT_COUNT * 4, 0, vk::Memory::host, "tile statistics"));
+    p.counts = std::move(c);
+    p.offsets = std::move(o);
+    p.cursor = std::move(u);
+    p.row_ends = std::move(r);
+    p.entries = std::move(e);
+    p.stats = std::move(s);
+    FF_TRY(bin, vk::Pipeline::compute(ctx, "strand_bin.comp",
+                                      {kUniform, kStorage, kStorage, kStorage, kStorage, kStorage},
+                                      sizeof(gpu::GpuTilePush)));
+    FF_TRY(sort, vk::Pipeline::compute(ctx, "strand_sort.comp", {kStorage, kStorage, kStorage}, sizeof(gpu::GpuTilePush)));
+    p.sort_ = std::move(sort);
+    FF_TRY(scan, vk::Pipeline::compute(ctx, "strand_scan.comp", {kStorage, kStorage, kStorage, kStorage, kStorage},
+                                       sizeof(gpu::GpuTilePush)));
+    std::vector<VkDescriptorType> types = {kUniform};
+    for (int i = 1; i <= 12; ++i) types.push_back(kStorage);
+    FF_TRY(tile, vk::Pipeline::compute(ctx, "strand_tile.comp", types, sizeof(gpu::GpuTilePush)));
+    p.bin_ = std::move(bin);
+    p.scan_ = std::move(scan);
+    p.tile_ = std::move(tile);
+    return p;
+}
+
+uint64_t TilePass::bytes() const {
+    return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size;
+}
+
+gpu::GpuTilePush TilePass::push_for(const DrawList* list, uint32_t method) const {
+    gpu::GpuTilePush push{};
+    push.segment_count = list ? list->capacity_segments : 0;
+    push.tiles_x = tiles_x;
+    push.tiles_y = tiles_y;
+    push.row1 = tiles_y;
+    push.capacity = uint32_t(entries.size / sizeof(glm::uvec2));
+    push.method = method;
+    return push;
+}
+
+static uint32_t linear_groups(uint32_t n) {
+    return std::clamp<uint32_t>((n + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 1u, 65535u);
+}
+
+void TilePass::record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                            uint32_t method) {
+    vkCmdFillBuffer(cmd, counts.handle, 0, counts.size, 0);
+    vkCmdFillBuffer(cmd, stats.handle, 0, stats.size, 0);
+    gpu::GpuTilePush push = push_for(list, method);
+    vk::barrier(cmd);
+    push.mode = FF_BIN_COUNT;
+    if (list && list->capacity_segments > 0) {
+        bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&counts}, {&entries}, {&stats}});
+        bin_.push(cmd, push);
+        vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
+        vk::barrier(cmd);
+    }
+    scan_.bind(cmd, {{&counts}, {&offsets}, {&cursor}, {&row_ends}, {&stats}});
+    scan_.push(cmd, push);
+    vkCmdDispatch(cmd, 1, 1, 1);
+    vk::barrier(cmd);
+}
+
+Result<std::vector<TileBand>> TilePass::plan(vk::Context& ctx) {
+    const auto* ends = static_cast<const uint32_t*>(row_ends.mapped);
+    const uint64_t total = tiles_y ? ends[tiles_y - 1] : 0;
+    // The entry buffer holds the whole frame when the budget allows (one band), else the budget.
+    uint64_t want = std::min<uint64_t>(std::max<uint64_t>(total, 4096), budget_entries);
+    if (entries.size / sizeof(glm::uvec2) < want) {
+        // Some headroom, so that a frame a little denser than the last does not reallocate.
+        uint64_t grow = std::min<uint64_t>(want + want / 4, budget_entries);
+        entries = vk::Buffer{};
+        FF_TRY(e, vk::Buffer::create(ctx, grow * sizeof(glm::uvec2), 0, vk::Memory::gpu, "tile entries"));
+        entries = std::move(e);
+    }
+    const uint64_t capacity = entries.size / sizeof(glm::uvec2);
+    std::vector<TileBand> bands;
+    uint32_t row = 0;
+    uint64_t base = 0;
+    while (row < tiles_y) {
+        TileBand b;
+        b.row0 = row;
+        b.base = uint32_t(base);
+        // At least one row; then as many as fit.
+        ++row;
+        while (row < tiles_y && ends[row] - base <= capacity) ++row;
+        b.row1 = row;
+        base = ends[row - 1];
+        bands.push_back(b);
+    }
+    return bands;
+}
+
+void TilePass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                           const vk::Buffer& intensity, const vk::Buffer& surface_color,
+                           const vk::Buffer& surface_depth, const vk::Buffer& out_color, const vk::Buffer& out_depth,
+                           const TileBand& band, uint32_t method, uint32_t visibility, uint32_t max_per_pixel,
+                           bool bin_only, bool resolve_only, bool sort_only) {
+    gpu::GpuTilePush push = push_for(list, method);
+    push.row0 = band.row0;
+    push.row1 = band.row1;
+    push.base = band.base;
+    push.visibility = visibility;
+    push.max_per_pixel = max_per_pixel;
+    push.mode = FF_BIN_WRITE;
+    if (!resolve_only && !sort_only && list && list->capacity_segments > 0) {
+        bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&cursor}, {&entries}, {&stats}});
+        bin_.push(cmd, push);
+        vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
+        vk::barrier(cmd);
+    }
+    if (sort_only || (!resolve_only && !bin_only && list && list->capacity_segments > 0 &&
+                      (method == FF_HAIR_BLEND || method == FF_HAIR_UNSORTED))) {
+        sort_.bind(cmd, {{&counts}, {&offsets}, {&entries}});
+        sort_.push(cmd, push);
+        vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
+        vk::barrier(cmd);
+    }
+    if (bin_only || sort_only) return;
+    // Without hair the segments, colours and intensities are never read; any buffer binds.
+    const vk::Buffer& seg = list ? list->segments : scene.points;
+    tile_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&seg}, {&intensity}, {&surface_color},
+                     {&surface_depth}, {&counts}, {&offsets}, {&entries}, {&out_color}, {&out_depth}, {&stats}});
+    tile_.push(cmd, push);
+    vkCmdDispatch(cmd, tiles_x, band.row1 - band.row0, 1);
+    vk::barrier(cmd);
+}
+
+}  // namespace ff

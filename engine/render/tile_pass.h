@@ -1,0 +1,52 @@
+// Tiled strand visibility (README "Strand visibility"): the screen in FF_STRAND_TILE-pixel tiles,
+// segments binned into the tiles they reach, each tile resolved front to back in workgroup memory
+// with sub-pixel coverage masks (the A-buffer) or independent coverage (Eq. 13.5).
+//   count:  strand_bin.comp (FF_BIN_COUNT) -> per-tile counts; strand_scan.comp -> offsets, row totals
+//   plan:   (host) the tile rows cut into bands whose entries fit the entry buffer
+//   bands:  strand_bin.comp (FF_BIN_WRITE) for the band's rows -> strand_sort.comp (each tile's entries
+//           front to back) -> strand_tile.comp for the band's tiles
+// Memory is what the frame needs: the entry buffer grows to the largest band, up to the budget. A frame
+// whose entries exceed it runs in several bands (each re-walks the segments to bin its rows); only a
+// single tile row with more entries than the whole buffer drops entries, and those are counted.
+#pragma once
+
+#include "render/gpu_scene.h"
+#include "render/settings.h"
+#include "ff_shared.h"
+
+namespace ff {
+
+struct TileBand {
+    uint32_t row0 = 0, row1 = 0;  // tile rows
+    uint32_t base = 0;            // index of the band's first entry in the frame's order
+};
+
+class TilePass {
+public:
+    static Result<TilePass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes);
+
+    // Clears the counters and counts every tile's entries (list nullptr: no hair, every tile empty).
+    void record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                      uint32_t method);
+    // After record_count's submission: bands whose entries fit, growing the entry buffer as needed.
+    Result<std::vector<TileBand>> plan(vk::Context& ctx);
+    // Bins the band's rows and resolves its tiles into out_color / out_depth.
+    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                     const vk::Buffer& intensity, const vk::Buffer& surface_color, const vk::Buffer& surface_depth,
+                     const vk::Buffer& out_color, const vk::Buffer& out_depth, const TileBand& band, uint32_t method,
+                     uint32_t visibility, uint32_t max_per_pixel, bool bin_only, bool resolve_only,
+                     bool sort_only);
+
+    const uint32_t* counters() const { return static_cast<const uint32_t*>(stats.mapped); }  // FF_STAT_*
+    uint64_t bytes() const;  // device memory of the tiled visibility now
+
+    uint32_t width = 0, height = 0, tiles_x = 0, tiles_y = 0;
+    uint64_t budget_entries = 0;  // the most entries the budget allows
+    vk::Buffer counts, offsets, cursor, row_ends, entries, stats;
+
+private:
+    gpu::GpuTilePush push_for(const DrawList* list, uint32_t method) const;
+    vk::Pipeline bin_, scan_, tile_, sort_;
+};
+
+}  // namespace ff

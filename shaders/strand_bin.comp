@@ -1,0 +1,77 @@
+#version 460
+// Strand binning (tiled visibility, README "Strand visibility"): one thread per draw-list segment. The
+// segment's footprint (strand_raster.glsl) is tested against every FF_STRAND_TILE-pixel tile that its
+// bounds touch (a tile counts when its centre is within the footprint's reach plus half the tile's
+// diagonal of the segment's centre line). FF_BIN_COUNT adds one to each such tile's count; after
+// strand_scan.comp has turned the counts into offsets, FF_BIN_WRITE stores (depth key, segment) at the
+// tile's next slot, for the tiles of the band's rows only (strand_sort.comp then sorts each tile). Both walks make the same decisions (the same
+// code on the same inputs), so a tile's range is filled exactly.
+// The key orders the tile's entries front to back: the distance along the view ray to the point of
+// the segment nearest the tile's centre (for unsorted blending, the reverse submission order).
+#extension GL_GOOGLE_include_directive : require
+#include "ff_shared.h"
+#include "frame.glsl"
+#include "camera.glsl"
+#include "coverage.glsl"
+
+layout(local_size_x = FF_LINEAR_GROUP) in;
+layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
+layout(set = 0, binding = 3, std430) buffer Cursor { uint cursor[]; };  // counts (COUNT) or next slots (WRITE)
+layout(set = 0, binding = 4, std430) writeonly buffer Entries { uvec2 entries[]; };
+layout(set = 0, binding = 5, std430) buffer Stats { uint stats[]; };
+layout(push_constant) uniform PushBlock { GpuTilePush pc; };
+
+#include "strand_geometry.glsl"
+#include "strand_raster.glsl"
+
+// Distance from point p to the segment a -> b (unit direction d, length len).
+float segment_distance(vec2 p, vec2 a, vec2 d, float len) {
+    vec2 rel = p - a;
+    float t = clamp(dot(rel, d), 0.0, len);
+    return length(rel - t * d);
+}
+
+void bin_segment(uint s, inout uint dropped) {
+    GpuCamera cam = frame.camera;
+    SegmentRaster r;
+    if (!segment_raster(s, r)) return;
+    vec2 lo, hi;
+    footprint_bounds(r.f, lo, hi);
+    const float T = float(FF_STRAND_TILE);
+    int tx0 = max(int(floor(lo.x / T)), 0), tx1 = min(int(floor(hi.x / T)), int(pc.tiles_x) - 1);
+    int ty0 = max(int(floor(lo.y / T)), 0), ty1 = min(int(floor(hi.y / T)), int(pc.tiles_y) - 1);
+    if (pc.mode == FF_BIN_WRITE) {
+        ty0 = max(ty0, int(pc.row0));
+        ty1 = min(ty1, int(pc.row1) - 1);
+    }
+    if (tx0 > tx1 || ty0 > ty1) return;
+    float reach = r.reach + 0.70711 * T;
+    vec3 e0 = r.P0.xyz - cam.eye.xyz, dP = r.P1.xyz - r.P0.xyz;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) {
+            vec2 centre = (vec2(tx, ty) + 0.5) * T;
+            if (segment_distance(centre, r.s0.xy, r.a, r.slen) > reach) continue;
+            uint tile = uint(ty) * pc.tiles_x + uint(tx);
+            if (pc.mode == FF_BIN_COUNT) {
+                atomicAdd(cursor[tile], 1u);
+                continue;
+            }
+            float key = length(e0 + segment_param(r, centre) * dP);
+            uint k = pc.method == FF_HAIR_UNSORTED ? pc.segment_count - s : floatBitsToUint(key);
+            uint slot = atomicAdd(cursor[tile], 1u) - pc.base;
+            if (slot < pc.capacity)
+                entries[slot] = uvec2(k, s);
+            else
+                dropped++;
+        }
+    }
+}
+
+void main() {
+    uint dropped = 0u;
+    // Grid-stride loop: dispatches are capped at 65535 groups.
+    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
+        bin_segment(s, dropped);
+    if (dropped > 0u) atomicAdd(stats[FF_STAT_ENTRY_OVERFLOW], dropped);
+}

@@ -1,0 +1,326 @@
+#version 460
+// Tile resolve (tiled visibility, README "Strand visibility"): one workgroup of FF_STRAND_TILE^2
+// invocations per tile. The tile's entries (strand_bin.comp), sorted front to back by their key
+// (strand_sort.comp), are taken in batches of up to FF_TILE_BATCH entries in that order, each batch in two steps:
+//  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each walks its own footprint's
+//     pixels of the tile): exact coverage A (coverage.glsl), the depth test against the hairless
+//     surface, the 8 x 8 sample mask (coverage_mask.glsl), the interpolated intensity; stored in
+//     workgroup memory (a batch ends early where FF_TILE_FRAGMENTS would overflow: the rest is the
+//     next batch's), with, per pixel, a bit for each entry that left a fragment there;
+//  2. visibility (one invocation per pixel): the pixel's fragments in entry order,
+//     - mask (the A-buffer): a fragment adds its intensity with weight A x (its samples not covered
+//       yet / its samples) and covers them: exact areas stay the weights, masks only decide what hides
+//       what. A pixel whose mask is full is done. Translucent fragments (opacity < 1) cover no samples:
+//       they attenuate what is behind them as Eq. 13.5 does.
+//     - independent: Eq. 13.5 front to back, C += T A I, T *= 1 - A; done once T < FF_TILE_DONE_T.
+//       With a per-pixel limit K, fragments after the first K are merged into one layer behind them.
+//     zbuffer keeps the nearest fragment, wboit accumulates McGuire & Bavoil's weighted average (order
+//     matters to neither); unsorted is independent visibility in submission order (its key).
+// A tile whose pixels are all done skips its remaining entries. Finally the hair is composited over
+// the hairless layer, and that over the background.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#include "ff_shared.h"
+#include "frame.glsl"
+#include "camera.glsl"
+#include "coverage.glsl"
+#include "coverage_mask.glsl"
+
+layout(local_size_x = FF_STRAND_TILE, local_size_y = FF_STRAND_TILE) in;
+layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
+layout(set = 0, binding = 4, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
+layout(set = 0, binding = 5, std430) readonly buffer SurfColor { vec4 surface_color[]; };
+layout(set = 0, binding = 6, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = 7, std430) readonly buffer Counts { uint counts[]; };
+layout(set = 0, binding = 8, std430) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = 9, std430) readonly buffer Entries { uvec2 entries[]; };  // sorted (strand_sort.comp)
+layout(set = 0, binding = 10, std430) writeonly buffer OutColor { vec4 out_color[]; };
+layout(set = 0, binding = 11, std430) writeonly buffer OutDepth { float out_depth[]; };
+layout(set = 0, binding = 12, std430) buffer Stats { uint stats[]; };
+layout(push_constant) uniform PushBlock { GpuTilePush pc; };
+
+#include "strand_geometry.glsl"
+#include "strand_raster.glsl"
+
+const uint GROUP = FF_STRAND_TILE * FF_STRAND_TILE;
+
+// One batch's fragments: depth, packHalf2x16(I.rg), packHalf2x16(I.b, A x opacity), mask (two words).
+shared float sh_depth[FF_TILE_FRAGMENTS];
+shared uvec4 sh_frag[FF_TILE_FRAGMENTS];
+// Per entry and pixel: 1 + the index of the fragment the entry left there, 0 for none; 16 bits each,
+// two pixels per word, so that each entry's invocation writes only its own words (no atomics).
+shared uint sh_at[FF_TILE_BATCH * GROUP / 2];
+shared float sh_zs[GROUP];                   // the hairless depth of the tile's pixels
+shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, then live pixels
+shared uint sh_stop;                         // the batch's length
+shared uint sh_done[2];                      // bit p: nothing behind what pixel p has matters any more
+
+// Lexicographic (key, segment) order: ties are broken by segment, so the order is deterministic.
+bool after(uvec2 a, uvec2 b) { return a.x > b.x || (a.x == b.x && a.y > b.y); }
+
+// The pixels of the tile that a footprint may touch: within its bounds, and with the pixel's centre
+// within reach + 0.75 (over half a pixel's diagonal) of the centre line.
+bool may_touch(SegmentRaster r, vec2 c) {
+    vec2 rel = c - r.s0.xy;
+    float reach = r.reach + 0.75;
+    float along = dot(rel, r.a);
+    return abs(dot(rel, vec2(-r.a.y, r.a.x))) <= reach && along >= -reach && along <= r.slen + reach;
+}
+
+bool pixel_done(uvec2 bits, int x, int y) {
+    uint p = uint(y * FF_STRAND_TILE + x);
+    return ((p < 32u ? bits.x : bits.y) & (1u << (p & 31u))) != 0u;
+}
+
+void main() {
+    GpuCamera cam = frame.camera;
+    uint tid = gl_LocalInvocationIndex;
+    uvec2 tile = uvec2(gl_WorkGroupID.x, gl_WorkGroupID.y + pc.row0);
+    uint t = tile.y * pc.tiles_x + tile.x;
+    ivec2 origin = ivec2(tile * FF_STRAND_TILE);
+    uvec2 px = tile * FF_STRAND_TILE + gl_LocalInvocationID.xy;
+    bool inside = px.x < cam.size.x && px.y < cam.size.y;
+    uint pix = px.y * cam.size.x + px.x;
+    const float INF = uintBitsToFloat(0x7f800000u);
+    float zs = inside ? surface_depth[pix] : 0.0;
+    sh_zs[tid] = zs;
+    if (tid < 2u) sh_done[tid] = 0u;
+    barrier();
+    if (!inside) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
+
+    // Per-pixel state.
+    vec3 C = vec3(0.0);   // premultiplied hair colour accumulated so far
+    float W = 0.0;        // mask: hair weight so far
+    float T = 1.0;        // independent: transmittance; mask: that of translucent fragments
+    uvec2 covered = uvec2(0u);
+    uint kept = 0u;                                         // independent: fragments blended exactly
+    float tail_t = 1.0, tail_w = 0.0;                       // the merged tail (beyond max_per_pixel)
+    vec3 tail_c = vec3(0.0);
+    float near_d = INF;                                     // nearest hair fragment
+    vec3 z_I = vec3(0.0);                                   // zbuffer: its intensity
+    vec3 wb_c = vec3(0.0);                                  // wboit
+    float wb_w = 0.0;
+    bool done = !inside;
+    uint n_frag = 0u, n_culled = 0u, n_hidden = 0u, n_done = 0u;
+    const bool mask_vis = pc.visibility == FF_VIS_MASK && pc.method == FF_HAIR_BLEND;
+    const bool may_stop = pc.method == FF_HAIR_BLEND || pc.method == FF_HAIR_UNSORTED;
+
+    uint start = offsets[t] - pc.base;
+    // A tile row with more entries than the buffer holds lost its last ones in binning (counted there).
+    uint n = min(counts[t], start < pc.capacity ? pc.capacity - start : 0u);
+    barrier();
+
+    bool tile_done = false;
+    uint batches = 0u;
+    uint b = 0u;
+    while (b < n) {
+        // 1. Fragments: invocation e builds entry b + e's footprint and counts the pixels it may touch.
+        uint e = tid;
+        bool was_done = done;
+        uvec2 done_bits = uvec2(sh_done[0], sh_done[1]);
+        // (The footprint is built again after the barriers below: on lavapipe a large value kept live
+        // across a barrier is spilled and reloaded on every use, which made this pass twice as slow.)
+        bool have;
+        ivec2 lo = ivec2(0), hi = ivec2(-1);
+        uint touch = 0u;
+        {
+            SegmentRaster r;
+            have = e < FF_TILE_BATCH && b + e < n && segment_raster(entries[start + b + e].y, r);
+            if (have) {
+            vec2 flo, fhi;
+            footprint_bounds(r.f, flo, fhi);
+            lo = max(ivec2(floor(flo)) - origin, ivec2(0));
+            hi = min(ivec2(floor(fhi)) - origin, ivec2(FF_STRAND_TILE - 1));
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int x = lo.x; x <= hi.x; ++x)
+                    if (!pixel_done(done_bits, x, y) && may_touch(r, vec2(origin + ivec2(x, y)) + 0.5)) touch++;
+            }
+        }
+        // Exclusive prefix of the counts over the batch (subgroups in order): where each entry's
+        // fragments go. The batch ends before the first entry that would overflow the fragment store
+        // (the rest is the next batch's; entry 0 always fits: FF_TILE_FRAGMENTS >= GROUP).
+        uint incl = subgroupInclusiveAdd(touch);
+        if (gl_SubgroupInvocationID == gl_SubgroupSize - 1u) sh_sum[gl_SubgroupID] = incl;
+        if (tid == 0u) sh_stop = min(uint(FF_TILE_BATCH), n - b);
+        barrier();
+        uint first = incl - touch;
+        for (uint g = 0u; g < gl_SubgroupID; ++g) first += sh_sum[g];
+        if (have && first + touch > FF_TILE_FRAGMENTS) atomicMin(sh_stop, e);
+        barrier();
+        uint m = sh_stop;
+        if (e < FF_TILE_BATCH)
+            for (uint w = 0u; w < GROUP / 2u; ++w) sh_at[e * (GROUP / 2u) + w] = 0u;
+        if (have && e < m) {
+            SegmentRaster r;
+            segment_raster(entries[start + b + e].y, r);
+            uint k = 0u;
+            vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
+            float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
+            for (int y = lo.y; y <= hi.y; ++y) {
+                for (int x = lo.x; x <= hi.x; ++x) {
+                    vec2 pxl = vec2(origin + ivec2(x, y));
+                    if (pixel_done(done_bits, x, y) || !may_touch(r, pxl + 0.5)) continue;
+                    uint slot = k++;
+                    float A;
+                    if (pc.method == FF_HAIR_ZBUFFER) {
+                        // Aliased z-buffer hair: covered, fully and opaquely, when the pixel's centre is
+                        // within half a pixel of the centre line.
+                        vec2 rel = pxl + 0.5 - r.s0.xy;
+                        float along = dot(rel, r.a);
+                        A = abs(dot(rel, vec2(-r.a.y, r.a.x))) <= 0.5 && along >= 0.0 && along < r.slen ? 1.0 : 0.0;
+                    } else {
+                        A = footprint_coverage(r.f, pxl);
+                    }
+                    if (!(A > 0.0)) continue;
+                    uint p = uint(y * FF_STRAND_TILE + x);
+                    float tt = segment_param(r, pxl + 0.5);
+                    float depth = length(mix(r.P0.xyz, r.P1.xyz, tt) - cam.eye.xyz);
+                    if (depth >= sh_zs[p]) {
+                        n_culled++;
+                        continue;
+                    }
+                    vec3 I = mix(I0, I1, tt);
+                    float opacity = mix(o0, o1, tt);
+                    float a = A * opacity;
+                    uvec2 mask = uvec2(0u);
+                    if (mask_vis) {
+                        Footprint f = r.f;
+                        mask = quad_mask(f.q0 - pxl, f.q1 - pxl, f.q2 - pxl, f.q3 - pxl);
+                        if (f.cap0) mask |= pentagon_mask(f.q3 - pxl, f.c00 - pxl, f.c01 - pxl, f.c02 - pxl, f.q0 - pxl);
+                        if (f.cap1) mask |= pentagon_mask(f.q1 - pxl, f.c10 - pxl, f.c11 - pxl, f.c12 - pxl, f.q2 - pxl);
+                        if (mask == uvec2(0u)) {
+                            // Thinner than the sample spacing: the sample nearest the centre line.
+                            float along = clamp(dot(pxl + 0.5 - r.s0.xy, r.a), 0.0, r.slen);
+                            mask = nearest_sample(clamp(r.s0.xy + along * r.a - pxl, vec2(0.0), vec2(0.999)));
+                        }
+                    }
+                    sh_depth[first + slot] = opacity < 1.0 ? -depth : depth;  // the sign marks translucency
+                    sh_frag[first + slot] = uvec4(packHalf2x16(I.rg), packHalf2x16(vec2(I.b, a)), mask);
+                    sh_at[e * (GROUP / 2u) + (p >> 1u)] |= (first + slot + 1u) << (16u * (p & 1u));
+                }
+            }
+        }
+        barrier();
+
+        // 2. Visibility: this pixel's fragments, in entry order.
+        for (uint eo = 0u; eo < m; ++eo) {
+            if (done) break;
+            uint fi = (sh_at[eo * (GROUP / 2u) + (tid >> 1u)] >> (16u * (tid & 1u))) & 0xffffu;
+            if (fi == 0u) continue;
+            fi -= 1u;
+            float depth = sh_depth[fi];
+            bool translucent = depth < 0.0;
+            depth = abs(depth);
+            uvec4 fr = sh_frag[fi];
+            vec4 E = vec4(unpackHalf2x16(fr.x), unpackHalf2x16(fr.y));
+            float a = E.w;
+            n_frag++;
+            if (pc.method == FF_HAIR_ZBUFFER) {
+                if (depth < near_d) z_I = E.rgb;
+                near_d = min(near_d, depth);
+                continue;
+            }
+            near_d = min(near_d, depth);
+            if (pc.method == FF_HAIR_WBOIT) {
+                // McGuire & Bavoil's weight (their Eq. 9) on the distance along the ray.
+                float w = clamp(0.03 / (1e-5 + pow(depth / 200.0, 4.0)), 1e-2, 3e3);
+                wb_c += w * a * E.rgb;
+                wb_w += w * a;
+                T *= 1.0 - a;
+                continue;
+            }
+            if (mask_vis) {
+                uvec2 m = fr.zw;
+                uvec2 fresh = m & ~covered;
+                if (fresh == uvec2(0u)) {
+                    n_hidden++;
+                    continue;
+                }
+                float w = a * T * float(bitCount(fresh.x) + bitCount(fresh.y)) / float(bitCount(m.x) + bitCount(m.y));
+                C += w * E.rgb;
+                W += w;
+                if (translucent)
+                    T *= 1.0 - a;
+                else
+                    covered |= fresh;
+                if (covered == uvec2(0xffffffffu)) {
+                    done = true;
+                    n_done++;
+                }
+                continue;
+            }
+            // Independent (Eq. 13.5) front to back, with the per-pixel limit's merged tail.
+            if (kept < pc.max_per_pixel) {
+                kept++;
+                C += T * a * E.rgb;
+                T *= 1.0 - a;
+                if (T < FF_TILE_DONE_T) {
+                    done = true;
+                    n_done++;
+                }
+            } else {
+                tail_t *= 1.0 - a;
+                tail_c += a * E.rgb;
+                tail_w += a;
+            }
+        }
+        if (done && !was_done) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
+        b += m;
+        batches++;
+        // Is every pixel of the tile done?
+        bool any_live = subgroupAny(!done);
+        barrier();  // every invocation has read the batch; sh_sum is free
+        if (subgroupElect()) sh_sum[gl_SubgroupID] = any_live ? 1u : 0u;
+        barrier();
+        uint live = 0u;
+        for (uint g = 0u; g < gl_NumSubgroups; ++g) live |= sh_sum[g];
+        barrier();
+        if (live == 0u && may_stop) {
+            tile_done = b < n;
+            break;
+        }
+    }
+
+    // Counters: one atomic per subgroup.
+    uint sum_frag = subgroupAdd(n_frag), sum_culled = subgroupAdd(n_culled), sum_hidden = subgroupAdd(n_hidden);
+    uint sum_done = subgroupAdd(n_done);
+    if (subgroupElect()) {
+        if (sum_frag > 0u) atomicAdd(stats[FF_STAT_FRAGMENTS], sum_frag);
+        if (sum_culled > 0u) atomicAdd(stats[FF_STAT_DEPTH_CULLED], sum_culled);
+        if (sum_hidden > 0u) atomicAdd(stats[FF_STAT_HIDDEN], sum_hidden);
+        if (sum_done > 0u) atomicAdd(stats[FF_STAT_PIXELS_DONE], sum_done);
+    }
+    if (tid == 0u && tile_done) atomicAdd(stats[FF_STAT_TILES_DONE], 1u);
+    if (tid == 0u && batches > 0u) atomicAdd(stats[FF_STAT_BATCHES], batches);
+    if (!inside) return;
+
+    vec4 B = surface_color[pix];
+    vec4 P;
+    if (pc.method == FF_HAIR_ZBUFFER) {
+        P = near_d < INF ? vec4(z_I, 1.0) : B;
+    } else if (pc.method == FF_HAIR_WBOIT) {
+        P = wb_w > 0.0 ? T * B + (1.0 - T) * vec4(wb_c / wb_w, 1.0) : B;
+    } else if (mask_vis) {
+        // A pixel whose every sample is covered shows no surface: the hair's weights are normalized.
+        if (W > 1.0 || (covered == uvec2(0xffffffffu) && W > 0.0)) {
+            C /= W;
+            W = 1.0;
+        }
+        P = vec4(C, W) + (1.0 - W) * B;
+    } else {
+        if (tail_w > 0.0) {
+            float A = 1.0 - tail_t;
+            C += T * A * (tail_c / tail_w);
+            T *= tail_t;
+            atomicAdd(stats[FF_STAT_PIXEL_OVERFLOW], 1u);
+        }
+        P = vec4(C, 1.0 - T) + T * B;
+    }
+    vec4 bg = frame.background;
+    out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
+    // Unsorted keys are submission ranks, not distances: its depth is the surface's (as with lists).
+    out_depth[pix] = pc.method == FF_HAIR_UNSORTED ? zs : min(zs, near_d);
+}
