@@ -20,6 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/text.h"
+#include "io/file_read.h"
+
 namespace ff {
 namespace {
 
@@ -55,11 +58,7 @@ std::string describe(const json& j) {
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
     case json::value_t::number_float: return format_number(j.get<double>());
-    case json::value_t::string: {
-        std::string s = j.dump();
-        if (s.size() > 48) s = s.substr(0, 44) + "...\"";
-        return s;
-    }
+    case json::value_t::string: return quote_value(j.get<std::string>());
     case json::value_t::array: return "an array";
     case json::value_t::object: return "an object";
     default: return "an unsupported value";
@@ -110,8 +109,12 @@ class Context {
     std::vector<std::string> warnings_;
 };
 
+// Keys come from the file: one that is not a plain identifier is shown quoted and escaped, like any other value.
 std::string member_path(const std::string& parent, std::string_view key) {
-    return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+    const bool plain = !key.empty() && key.size() <= max_echoed_chars &&
+                       std::ranges::all_of(key, [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+    const std::string shown = plain ? std::string(key) : quote_value(key);
+    return parent.empty() ? shown : parent + "." + shown;
 }
 std::string index_path(const std::string& parent, size_t i) { return parent + "[" + std::to_string(i) + "]"; }
 
@@ -252,7 +255,7 @@ fs::path read_file_path(Object& obj, std::initializer_list<std::string_view> ext
     std::string s = read_string(obj.ctx(), *obj.get("file"), path);
     if (s.empty()) obj.ctx().error(path, "expected a file name, got an empty string");
     fs::path p(s);
-    if (!has_extension(p, exts)) obj.ctx().error(path, "expected " + std::string(what) + ", got \"" + s + "\"");
+    if (!has_extension(p, exts)) obj.ctx().error(path, "expected " + std::string(what) + ", got " + quote_value(s));
     // Relative to the scene file's folder, so a scene renders the same from any working directory.
     return (p.is_absolute() ? p : obj.ctx().base_dir() / p).lexically_normal();
 }
@@ -292,7 +295,7 @@ LightDesc read_light(Object& obj) {
         else if (type == "spot") l.type = LightType::spot;
         else
             obj.ctx().error(obj.path("type"),
-                            "unknown light type \"" + type + "\" (expected \"directional\" or \"spot\")");
+                            "unknown light type " + quote_value(type) + " (expected \"directional\" or \"spot\")");
     }
     if (l.type == LightType::spot) {
         obj.vec<3>("position", l.position);
@@ -319,7 +322,7 @@ MeshDesc read_mesh(Object& obj) {
         std::string shape = read_string(obj.ctx(), *obj.get("shape"), obj.path("shape"));
         if (shape == "plane") m.kind = ShapeKind::plane;
         else if (shape == "sphere") m.kind = ShapeKind::sphere;
-        else obj.ctx().error(obj.path("shape"), "unknown shape \"" + shape + "\" (expected \"plane\" or \"sphere\")");
+        else obj.ctx().error(obj.path("shape"), "unknown shape " + quote_value(shape) + " (expected \"plane\" or \"sphere\")");
     }
     if (m.kind == ShapeKind::plane) obj.vec<2>("size", m.plane_size, positive);
     else obj.not_applicable("size", "applies to planes only");
@@ -377,7 +380,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         else if (gen == "grass") h.kind = HairSourceKind::grass;
         else
             obj.ctx().error(obj.path("generator"),
-                            "unknown generator \"" + gen + "\" (expected \"scalp\", \"fur\" or \"grass\")");
+                            "unknown generator " + quote_value(gen) + " (expected \"scalp\", \"fur\" or \"grass\")");
         obj.integer("seed", h.seed, 0, std::numeric_limits<uint32_t>::max());
         obj.not_applicable("scale", "applies to hair files only (generators work in world space)");
         obj.not_applicable("translate", "applies to hair files only (generators work in world space)");
@@ -486,7 +489,7 @@ class DomWithPosition : public nlohmann::detail::json_sax_dom_parser<json> {
             // Point at the number's first character rather than its last.
             if (token.size() < position) position_ = position - token.size() + 1;
             field_path_ = value_path(true);
-            message_ = "expected a finite number, got " + token;
+            message_ = "expected a finite number, got " + escaped(token, max_echoed_chars);
             return false;
         }
         std::string what = ex.what();
@@ -496,7 +499,7 @@ class DomWithPosition : public nlohmann::detail::json_sax_dom_parser<json> {
         if (what.starts_with("parse error")) {
             if (auto p = what.find(": "); p != std::string::npos) what.erase(0, p + 2);
         }
-        message_ = "malformed JSON: " + what;
+        message_ = "malformed JSON: " + one_line(what);
         return false;
     }
 
@@ -566,7 +569,7 @@ LineColumn line_column(const std::string& text, size_t position) {
 std::string message_name(const fs::path& p) {
     std::string name = p.filename().string();
     if (name.empty()) name = p.string();
-    return name.empty() ? "scene" : name;
+    return name.empty() ? "scene" : escaped(name);
 }
 
 }  // namespace
@@ -580,7 +583,7 @@ Result<SceneParse> parse_scene_json(const std::string& text, const std::filesyst
     try {
         ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
     } catch (const json::exception& e) {  // not expected with exceptions off in the handler; kept as a guard
-        return fail(name + ": malformed JSON: " + e.what());
+        return fail(name + ": malformed JSON: " + one_line(e.what()));
     }
     if (!ok || sax.failed()) {
         std::string where;
@@ -618,18 +621,10 @@ Result<SceneParse> parse_scene_json(const std::string& text, const std::filesyst
 }
 
 Result<SceneParse> load_scene_file(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) return fail(path.string() + ": cannot open: " + std::strerror(EISDIR));
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(path.string() + ": cannot open: " + std::strerror(errno ? errno : ENOENT));
-    auto size = fs::file_size(path, ec);
-    if (!ec && size > max_file_bytes)
-        return fail(path.string() + ": too large for a scene file (" + std::to_string(size) + " bytes)");
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) return fail(path.string() + ": cannot read: " + std::strerror(errno ? errno : EIO));
-    return parse_scene_json(buf.str(), path);
+    // Regular files only (a FIFO would block, /dev/zero never end), and at most max_file_bytes.
+    auto bytes = read_regular_file(path, max_file_bytes);
+    if (!bytes) return fail(escaped(path.string()) + ": " + bytes.error().message);
+    return parse_scene_json(std::string(bytes->begin(), bytes->end()), path);
 }
 
 Scene default_scene() {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace ff {
@@ -360,6 +361,35 @@ TEST(Scene, DeepNestingIsRejected) {
     EXPECT_NE(msg.find("nested deeper"), std::string::npos) << msg;
 }
 
+// Values from the file are echoed quoted, escaped and shortened: an error stays one readable line.
+TEST(Scene, EchoedValuesAreEscapedAndShort) {
+    std::string msg = error_of(R"({"lights": [{"type": "spot\n\u001b[2J"}]})");
+    EXPECT_NE(msg.find(R"(unknown light type "spot\n\x1b[2J")"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\x1b'), std::string::npos) << msg;
+
+    msg = error_of(R"({"hair": [{"generator": ")" + std::string(10000, 'g') + R"("}]})");
+    EXPECT_NE(msg.find("hair[0].generator"), std::string::npos) << msg;
+    EXPECT_LT(msg.size(), 200u) << msg;
+    EXPECT_NE(msg.find("...\""), std::string::npos) << msg;
+
+    msg = error_of(R"({"camera": {"fov_y": )" + std::string(400, '9') + "}}");
+    EXPECT_NE(msg.find("camera.fov_y"), std::string::npos) << msg;
+    EXPECT_LT(msg.size(), 200u) << msg;
+
+    // A key is part of the field path: shown quoted and escaped when it is not a plain name.
+    std::string text = R"({"camera": {"bad\nkey": 1}})";
+    auto r = parse_scene_json(text, "s.json");
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_EQ(r->warnings.size(), 1u);
+    EXPECT_NE(r->warnings[0].find(R"(camera."bad\nkey")"), std::string::npos) << r->warnings[0];
+    EXPECT_EQ(r->warnings[0].find('\n'), std::string::npos) << r->warnings[0];
+
+    // A syntax error quoting a huge token stays short too.
+    msg = error_of("{\"x\": \"" + std::string(5000, 'y'));
+    EXPECT_LT(msg.size(), 300u) << msg;
+}
+
 TEST(Scene, MissingFileCannotOpen) {
     TempDir dir;
     fs::path p = dir.path() / "nope.json";
@@ -369,7 +399,21 @@ TEST(Scene, MissingFileCannotOpen) {
 
     auto d = load_scene_file(dir.path());
     ASSERT_FALSE(d);
-    EXPECT_EQ(d.error().message, dir.path().string() + ": cannot open: " + std::strerror(EISDIR));
+    EXPECT_EQ(d.error().message, dir.path().string() + ": cannot open: a directory, not a regular file");
+}
+
+// Only regular files are read: /dev/zero would never end, a FIFO would block forever.
+TEST(Scene, SpecialFilesAreRefusedByKind) {
+    auto z = load_scene_file("/dev/zero");
+    ASSERT_FALSE(z);
+    EXPECT_EQ(z.error().message, "/dev/zero: cannot open: a character device, not a regular file");
+
+    TempDir dir;
+    fs::path fifo = dir.path() / "scene.json";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    auto f = load_scene_file(fifo);
+    ASSERT_FALSE(f);
+    EXPECT_EQ(f.error().message, fifo.string() + ": cannot open: a FIFO, not a regular file");
 }
 
 TEST(Scene, UnreadableFileCannotOpen) {
