@@ -4,11 +4,13 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <string_view>
 #include <limits>
 #include <string>
 #include <system_error>
 #include <utility>
+
+#include <sys/stat.h>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -17,17 +19,34 @@
 // support), so only the declarations are included here: no TINYGLTF_IMPLEMENTATION, no extra defines.
 #include <tiny_gltf.h>
 
+#include "core/text.h"
+#include "io/file_read.h"
+
 namespace ff {
 namespace {
 
-// Accessors without a buffer view are materialized as zeros, so their count is the only bound on
-// what we allocate; glTF files that need more than this are far beyond what the renderer handles.
-constexpr size_t kMaxElements = size_t{1} << 28;
+// Limits on what a file may make us allocate or compute (README, "Limits"). Real meshes for a hair
+// renderer (heads, bodies, props) stay far below each of them.
+// The .gltf/.glb file, and all its external buffers together: the file is read whole, its buffers too.
+constexpr uint64_t kMaxFileBytes = uint64_t{1} << 31;
+constexpr uint64_t kMaxExternalBytes = uint64_t{1} << 31;
+// Elements of one accessor read from a buffer view (the view check also ties them to bytes in the file).
+constexpr size_t kMaxElements = size_t{1} << 24;
+// Elements of one accessor without a buffer view: zeros (plus sparse values) that no byte in the file pays for.
+constexpr size_t kMaxZeroElements = size_t{1} << 20;
+// Components decoded over the whole file: primitives and nodes may reuse one large accessor many times.
+constexpr uint64_t kMaxDecodedValues = uint64_t{1} << 28;
+// Triangle corners (three per triangle, each at most one output vertex) over all loaded meshes.
+constexpr uint64_t kMaxCorners = uint64_t{1} << 25;
+// Nesting of JSON arrays and objects: tinygltf recurses once per level (the format itself needs about 8).
+constexpr int kMaxJsonDepth = 64;
 
 struct Loader {
     std::string file;  // as shown in messages
     const tinygltf::Model& model;
     std::vector<Mesh> meshes;
+    mutable uint64_t decoded = 0;  // components decoded so far, against kMaxDecodedValues
+    uint64_t corners = 0;          // triangle corners in `meshes`, against kMaxCorners
 
     std::unexpected<Error> error(const std::string& field, const std::string& what) const {
         return fail(file + ": " + field + ": " + what);
@@ -165,14 +184,26 @@ Result<std::vector<double>> read_accessor(const Loader& ld, const std::string& f
     if (csize == 0 || (integers_only && (!integer_type || acc.normalized)))
         return ld.error(acc_field + ".componentType",
                         "unsupported component type " + std::to_string(acc.componentType) + " for " + field);
-    if (acc.count > kMaxElements)
-        return ld.error(acc_field + ".count", std::to_string(acc.count) + " is too large");
     const size_t comps = type == TINYGLTF_TYPE_SCALAR ? 1 : size_t(type);  // VECn == n in tinygltf
     const size_t element_size = csize * comps;
+    // Every bound is checked before anything is allocated: the count comes from the file.
+    const size_t max_count = acc.bufferView >= 0 ? kMaxElements : kMaxZeroElements;
+    if (acc.count > max_count)
+        return ld.error(acc_field + ".count",
+                        std::to_string(acc.count) + " elements, more than the limit of " + std::to_string(max_count) +
+                            (acc.bufferView >= 0 ? "" : " for an accessor without a buffer view"));
+    Range range;
+    if (acc.bufferView >= 0) {
+        FF_TRY(r, view_range(ld, acc_field, acc.bufferView, acc.byteOffset, acc.count, element_size, true));
+        range = r;
+    }
+    ld.decoded += uint64_t(acc.count) * comps;
+    if (ld.decoded > kMaxDecodedValues)
+        return ld.error(acc_field, "the file's accessors, as its meshes use them, add up to more than " +
+                                       std::to_string(kMaxDecodedValues) + " values");
 
     std::vector<double> out(acc.count * comps, 0.0);  // no buffer view: zeros (then sparse values)
     if (acc.bufferView >= 0) {
-        FF_TRY(range, view_range(ld, acc_field, acc.bufferView, acc.byteOffset, acc.count, element_size, true));
         for (size_t i = 0; i < acc.count; ++i)
             for (size_t c = 0; c < comps; ++c)
                 out[i * comps + c] =
@@ -310,6 +341,10 @@ Result<void> add_mesh(Loader& ld, size_t mesh_index, const glm::dmat4& world) {
             for (size_t i = 0; i + 2 < n; ++i) emit(corners[i + 1], corners[i + 2], corners[0]);
         }
         if (tris.empty()) continue;
+        ld.corners += tris.size();
+        if (ld.corners > kMaxCorners)
+            return ld.error(field, "the meshes have more than " + std::to_string(kMaxCorners / 3) +
+                                       " triangles in total (the limit)");
 
         auto to_world = [&](size_t v) {
             glm::dvec4 w = world * glm::dvec4(raw_pos[3 * v], raw_pos[3 * v + 1], raw_pos[3 * v + 2], 1.0);
@@ -422,31 +457,82 @@ Result<void> walk_nodes(Loader& ld, const std::vector<int>& roots, const std::st
     return {};
 }
 
-std::string one_line(std::string s) {
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    for (char& c : s)
-        if (c == '\n' || c == '\r') c = ' ';
-    return s;
+// Where JSON text first nests arrays and objects deeper than `limit` (a byte offset), or npos. Strings are
+// skipped, so brackets inside them do not count; malformed text is left to the parser to report.
+size_t too_deep_at(std::string_view text, int limit) {
+    int depth = 0;
+    bool in_string = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\') ++i;  // the escaped character, whatever it is
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > limit) return i;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return std::string_view::npos;
+}
+
+// The JSON a glTF file holds: the whole text, or a .glb's first chunk when it is a JSON chunk (anything
+// else is a broken .glb, which tinygltf reports).
+std::string_view json_of(const std::vector<unsigned char>& bytes, bool binary) {
+    const char* p = reinterpret_cast<const char*>(bytes.data());
+    if (!binary) return std::string_view(p, bytes.size());
+    if (bytes.size() < 20 || std::memcmp(p + 16, "JSON", 4) != 0) return {};
+    uint32_t length;
+    std::memcpy(&length, p + 12, 4);  // little-endian, like every machine this builds for
+    return std::string_view(p + 20, std::min<size_t>(length, bytes.size() - 20));
+}
+
+// File callbacks for tinygltf's external buffers (and, were they decoded, images). Its default reader sizes
+// a file with tellg, which fails for a folder, and blocks on a FIFO; these read regular files only, and
+// at most kMaxExternalBytes over the whole model.
+struct ExternalFiles {
+    uint64_t bytes_read = 0;
+};
+
+bool fs_exists(const std::string& path, void*) {
+    // Anything that exists "exists", so that fs_read can say what it is instead of "not found"; so does a
+    // name with a NUL in it (a URI with %00), which fs_read refuses by name.
+    struct stat st {};
+    return path.find('\0') != std::string::npos || ::stat(path.c_str(), &st) == 0;
+}
+
+std::string fs_expand(const std::string& path, void*) { return path; }  // no shell-style expansion
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto* files = static_cast<ExternalFiles*>(user);
+    const uint64_t left = kMaxExternalBytes - std::min(files->bytes_read, kMaxExternalBytes);
+    auto bytes = read_regular_file(path, left);
+    if (!bytes) {
+        if (err) *err = bytes.error().message;
+        return false;
+    }
+    files->bytes_read += bytes->size();
+    *out = std::move(*bytes);
+    return true;
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "writing is not supported";
+    return false;
 }
 
 }  // namespace
 
 Result<std::vector<Mesh>> load_gltf(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) return fail(file + ": file: not found");
-    if (std::filesystem::is_directory(path, ec)) return fail(file + ": file: is a directory");
-
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(file + ": file: cannot open for reading");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    in.seekg(0, std::ios::beg);
-    if (size < 0) return fail(file + ": file: cannot determine size");
-    std::vector<unsigned char> bytes(static_cast<size_t>(size));
-    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return fail(file + ": file: read error");
+    const std::string file = escaped(path.string());
+    // Regular files only: a FIFO would block, a device never end.
+    auto read = read_regular_file(path, kMaxFileBytes);
+    if (!read) return fail(file + ": file: " + read.error().message);
+    const std::vector<unsigned char> bytes = std::move(*read);
     if (bytes.empty()) return fail(file + ": file: empty");
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) return fail(file + ": file: larger than 4 GiB");
+    static_assert(kMaxFileBytes <= std::numeric_limits<unsigned int>::max(), "tinygltf takes the size as unsigned");
 
     // The magic decides the container; the extension only sharpens the message for a broken .glb.
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -454,15 +540,23 @@ Result<std::vector<Mesh>> load_gltf(const std::filesystem::path& path) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (!binary && ext == ".glb") return fail(file + ": header: not a binary glTF (no 'glTF' magic)");
 
+    // tinygltf converts the JSON to its own values recursively: bound the depth before it sees the text.
+    if (size_t at = too_deep_at(json_of(bytes, binary), kMaxJsonDepth); at != std::string_view::npos)
+        return fail(file + ": json: nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (at byte " +
+                    std::to_string(binary ? at + 20 : at) + ")");
+
     tinygltf::Model model;
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(&skip_image, nullptr);
+    ExternalFiles external;
+    gltf.SetFsCallbacks(tinygltf::FsCallbacks{&fs_exists, &fs_expand, &fs_read, &fs_write, &external});
     std::string err, warn;
     const std::string base_dir = path.parent_path().string();
     bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir)
                      : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                 unsigned(bytes.size()), base_dir);
     if (!ok) {
+        // One short line: tinygltf's messages span lines and may quote a whole base64 buffer.
         err = one_line(err);
         if (err.empty()) err = "cannot parse";
         // nlohmann's messages carry line and column of a syntax error; everything else is tinygltf's own

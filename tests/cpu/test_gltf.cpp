@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "scene/gltf_loader.h"
@@ -391,6 +392,146 @@ TEST(GltfErrors, NodeCycleAndBadReferences) {
 }
 
 // ---- built-in shapes -------------------------------------------------------------------------------
+
+// --- hostile input (issue 14): every case is an error, quickly, with no large allocation ---
+
+// The triangle file with its accessor's JSON replaced.
+std::string with_accessor(const std::string& accessor) {
+    std::string text = triangle_gltf(R"([{"mesh": 0}])");
+    const std::string old = R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"})";
+    return text.replace(text.find(old), old.size(), accessor);
+}
+
+TEST(GltfErrors, HugeAccessorCountIsCheckedBeforeAllocating) {
+    TempDir dir;
+    dir.write("tri.bin", bytes_of(kTriangle));
+    // Over the element limit, and within it but far past the 36-byte view: both refused before allocating.
+    for (const char* count : {"268435456", "67108864", "1000000"}) {
+        auto p = dir.write("huge.gltf", with_accessor(R"({"bufferView": 0, "componentType": 5126, "count": )" +
+                                                      std::string(count) + R"(, "type": "VEC3"})"));
+        expect_error(load_gltf(p), p, "accessors[0]");
+    }
+    // No buffer view: zeros that no byte in the file pays for, so the limit is lower.
+    for (const char* count : {"268435456", "16777216"}) {
+        auto p = dir.write("zeros.gltf", with_accessor(R"({"componentType": 5126, "count": )" + std::string(count) +
+                                                       R"(, "type": "VEC3"})"));
+        auto r = load_gltf(p);
+        expect_error(r, p, "accessors[0].count");
+        if (!r) {
+            EXPECT_NE(r.error().message.find("without a buffer view"), std::string::npos) << r.error().message;
+        }
+    }
+}
+
+TEST(GltfErrors, AccessorReusedManyTimesHitsTheDecodeBudget) {
+    // 4096 nodes drawing one mesh whose accessor has 2^20 zero elements: 12G values, refused early.
+    TempDir dir;
+    dir.write("tri.bin", bytes_of(kTriangle));
+    std::string nodes = "[";
+    for (int i = 0; i < 4096; ++i) nodes += i ? R"(,{"mesh": 0})" : R"({"mesh": 0})";
+    nodes += "]";
+    std::string roots = R"("scene": 0, "scenes": [{"nodes": [)";
+    for (int i = 0; i < 4096; ++i) {
+        if (i) roots += ',';
+        roots += std::to_string(i);
+    }
+    roots += "]}],";
+    std::string text = triangle_gltf(nodes, roots);
+    const std::string old = R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"})";
+    text.replace(text.find(old), old.size(), R"({"componentType": 5126, "count": 1048575, "type": "VEC3"})");
+    auto p = dir.write("reused.gltf", text);
+    auto r = load_gltf(p);
+    ASSERT_FALSE(r);
+    EXPECT_TRUE(r.error().message.find("values") != std::string::npos ||
+                r.error().message.find("triangles") != std::string::npos)
+        << r.error().message;
+}
+
+TEST(GltfErrors, BufferUriThatIsNotARegularFile) {
+    TempDir dir;
+    fs::create_directories(dir.path / "folder");
+    for (const char* uri : {".", "/", "folder", "%00.bin", "folder/"}) {
+        std::string text = triangle_gltf(R"([{"mesh": 0}])");
+        text.replace(text.find(R"("uri": "tri.bin")"), 16, R"("uri": ")" + std::string(uri) + "\"");
+        auto p = dir.write("uri.gltf", text);
+        auto r = load_gltf(p);
+        expect_error(r, p, "gltf");
+        if (r) continue;
+        const std::string& msg = r.error().message;
+        EXPECT_TRUE(msg.find("a directory, not a regular file") != std::string::npos ||
+                    msg.find("NUL") != std::string::npos)
+            << uri << ": " << msg;
+        EXPECT_EQ(msg.find('\0'), std::string::npos) << uri;
+    }
+}
+
+TEST(GltfErrors, MeshFileThatIsAFifoOrDevice) {
+    TempDir dir;
+    fs::path fifo = dir.path / "pipe.glb";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    auto r = load_gltf(fifo);
+    expect_error(r, fifo, "file");
+    if (!r) {
+        EXPECT_NE(r.error().message.find("a FIFO, not a regular file"), std::string::npos) << r.error().message;
+    }
+    auto z = load_gltf("/dev/zero");
+    ASSERT_FALSE(z);
+    EXPECT_NE(z.error().message.find("a character device"), std::string::npos) << z.error().message;
+}
+
+TEST(GltfErrors, DeeplyNestedJsonIsRefusedBeforeParsing) {
+    TempDir dir;
+    dir.write("tri.bin", bytes_of(kTriangle));
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    // At the top level, inside a mesh, and in a string (where brackets do not count: that file loads).
+    std::string top = triangle_gltf(R"([{"mesh": 0}])");
+    top.insert(1, R"("extras": {"a": )" + deep + "}, ");
+    auto p = dir.write("top.gltf", top);
+    auto r = load_gltf(p);
+    expect_error(r, p, "json");
+    if (!r) {
+        EXPECT_NE(r.error().message.find("nested deeper than 64"), std::string::npos) << r.error().message;
+    }
+
+    std::string in_mesh = triangle_gltf(R"([{"mesh": 0}])");
+    in_mesh.replace(in_mesh.find(R"("meshes": [{)"), 12, R"("meshes": [{"extras": )" + deep + ", ");
+    p = dir.write("mesh.gltf", in_mesh);
+    expect_error(load_gltf(p), p, "json");
+
+    std::string in_string = triangle_gltf(R"([{"mesh": 0}])");
+    in_string.insert(1, R"("extras": {"s": "[[[[\"[[[[)" + std::string(1000, '{') + R"("}, )");
+    p = dir.write("string.gltf", in_string);
+    auto ok = load_gltf(p);
+    EXPECT_TRUE(ok) << ok.error().message;
+
+    // The JSON chunk of a .glb.
+    std::string json = R"({"asset": {"version": "2.0"}, "extras": )" + deep + "}";
+    while (json.size() % 4) json += ' ';
+    std::string glb = "glTF";
+    auto u32 = [&](uint32_t v) { glb.append(reinterpret_cast<const char*>(&v), 4); };
+    u32(2);
+    u32(uint32_t(12 + 8 + json.size()));
+    u32(uint32_t(json.size()));
+    glb += "JSON";
+    glb += json;
+    p = dir.write("deep.glb", glb);
+    expect_error(load_gltf(p), p, "json");
+}
+
+TEST(GltfErrors, TinygltfErrorsAreOneShortLine) {
+    TempDir dir;
+    // A data URI that does not decode: tinygltf quotes it whole (3,000 characters of base64).
+    std::string text = triangle_gltf(R"([{"mesh": 0}])");
+    text.replace(text.find(R"("uri": "tri.bin")"), 16,
+                 R"("uri": "data:application/octet-stream;base64,)" + std::string(3000, 'A') + "\n\x1b[2J\"");
+    auto p = dir.write("b64.gltf", text);
+    auto r = load_gltf(p);
+    expect_error(r, p, "gltf");
+    if (!r) {
+        EXPECT_LT(r.error().message.size(), 300u) << r.error().message;
+        EXPECT_EQ(r.error().message.find('\x1b'), std::string::npos);
+    }
+}
 
 TEST(Shapes, Plane) {
     Mesh m = make_plane({4.0f, 2.0f});
