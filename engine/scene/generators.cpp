@@ -206,12 +206,22 @@ void grow_scalp_strand(StrandSet& out, const ScalpParams& p, const SurfacePoint&
     out.first.push_back(uint32_t(out.points.size()));
 }
 
+// The parser checks this too, naming the field; this keeps direct callers from asking for billions of points.
+Result<void> check_points(uint32_t count, uint32_t segs) {
+    const uint64_t points = uint64_t(count) * (uint64_t(segs) + 1);
+    if (points > max_generated_points)
+        return fail("count x (segments + 1) = " + num(count) + " x " + num(uint64_t(segs) + 1) + " = " + num(points) +
+                    " points exceeds the limit of " + num(max_generated_points));
+    return {};
+}
+
 }  // namespace
 
-StrandSet generate_scalp(const ScalpParams& params, uint32_t seed, const Mesh* mesh) {
+Result<StrandSet> generate_scalp(const ScalpParams& params, uint32_t seed, const Mesh* mesh) {
     StrandSet out;
     Pcg32 rng(seed, 0x5ca1bull);
     const uint32_t segs = std::max(params.segments, 1u);
+    if (auto ok = check_points(params.count, segs); !ok) return std::unexpected(ok.error());
     AreaSampler sampler;
     if (mesh) {
         sampler = build_sampler(*mesh, -0.2f);
@@ -239,9 +249,10 @@ StrandSet generate_scalp(const ScalpParams& params, uint32_t seed, const Mesh* m
     return out;
 }
 
-StrandSet generate_fur(const FurParams& params, uint32_t seed, const Mesh& mesh) {
+Result<StrandSet> generate_fur(const FurParams& params, uint32_t seed, const Mesh& mesh) {
     StrandSet out;
     Pcg32 rng(seed, 0xf00dull);
+    if (auto ok = check_points(params.count, std::max(params.segments, 1u)); !ok) return std::unexpected(ok.error());
     const AreaSampler sampler = build_sampler(mesh, -2.0f);
     if (sampler.total() <= 0.0) return out;
     const uint32_t segs = std::max(params.segments, 1u);
@@ -265,10 +276,11 @@ StrandSet generate_fur(const FurParams& params, uint32_t seed, const Mesh& mesh)
     return out;
 }
 
-StrandSet generate_grass(const GrassParams& params, uint32_t seed) {
+Result<StrandSet> generate_grass(const GrassParams& params, uint32_t seed) {
     StrandSet out;
     Pcg32 rng(seed, 0x6a55ull);
     const uint32_t segs = std::max(params.segments, 1u);
+    if (auto ok = check_points(params.count, segs); !ok) return std::unexpected(ok.error());
     out.first.reserve(size_t(params.count) + 1);
     out.points.reserve(size_t(params.count) * (segs + 1));
     for (uint32_t i = 0; i < params.count; ++i) {

@@ -29,21 +29,24 @@ private:
     uint64_t inc_ = 1;
 };
 
+// Every generator refuses, before allocating, parameters whose count x (segments + 1) exceeds
+// max_generated_points (scene.h); the error reads "count x (segments + 1) = ... points exceeds the limit of ...".
+
 // Hair on the cap of a sphere (mesh == nullptr) or on a mesh (area-weighted over triangles whose face normal
 // has y > -0.2). Each strand has params.segments + 1 points, an arc length of params.length * (1 +- 15%) before
 // curl and wave offsets, leaves along the surface normal and bends toward -Y by params.fall. On a sphere every
 // point after the root lies at least 1.02 * radius from the centre.
-StrandSet generate_scalp(const ScalpParams& params, uint32_t seed, const Mesh* mesh);
+Result<StrandSet> generate_scalp(const ScalpParams& params, uint32_t seed, const Mesh* mesh);
 
 // Fur: area-weighted roots on the mesh's triangles (uniform barycentric), grown along the interpolated vertex
 // normal (the face normal where the mesh has no usable normals) and bent toward -Y by params.bend. Arc length is
 // params.length * (1 +- 10%). A mesh with no area gives an empty set.
-StrandSet generate_fur(const FurParams& params, uint32_t seed, const Mesh& mesh);
+Result<StrandSet> generate_fur(const FurParams& params, uint32_t seed, const Mesh& mesh);
 
 // Grass blades on the patch centred on params.center (roots at y = center.y) in the XZ plane. Tip height is
 // params.height * (1 +- height_jitter); each blade leans in a random direction with a parabolic profile whose
 // horizontal reach at the tip is bend * (0.7..1.3) * height.
-StrandSet generate_grass(const GrassParams& params, uint32_t seed);
+Result<StrandSet> generate_grass(const GrassParams& params, uint32_t seed);
 
 // Appends src's strands to dst. An attribute array is kept when both sides have it (or one side has no points);
 // when only one side has it the result drops it, so attribute arrays always stay empty or one-per-point.

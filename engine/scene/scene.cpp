@@ -40,7 +40,6 @@ struct ParseFailure {
 constexpr double max_magnitude = 1e18;
 constexpr uint32_t max_count = 10'000'000;
 constexpr uint32_t max_segments = 1000;
-constexpr uint64_t max_points = std::numeric_limits<uint32_t>::max();  // point indices are 32-bit
 constexpr int max_json_depth = 64;  // the format nests 4 deep; this only stops pathological input
 constexpr std::uintmax_t max_file_bytes = 64u << 20;
 
@@ -345,12 +344,15 @@ uint32_t read_mesh_index(Object& obj, size_t mesh_count) {
                      "an index into meshes");
 }
 
-// count and segments are bounded separately; their product (points, with the root) must also fit an index.
-void check_point_total(Object& obj, uint32_t count, uint32_t segments) {
+// count and segments are bounded separately; their product (points, with the root) is bounded too, before
+// anything is generated: 10,000,000 blades of 400 segments are within each field's limit but need ~100 GB.
+uint64_t check_point_total(Object& obj, uint32_t count, uint32_t segments) {
     uint64_t points = uint64_t(count) * (uint64_t(segments) + 1);
-    if (points > max_points)
-        obj.ctx().error(obj.path("count"), "count x (segments + 1) = " + std::to_string(points) +
-                                               " points, more than the limit of " + std::to_string(max_points));
+    if (points > max_generated_points)
+        obj.ctx().error(obj.path("count"), "count x (segments + 1) = " + std::to_string(count) + " x " +
+                                               std::to_string(uint64_t(segments) + 1) + " = " + std::to_string(points) +
+                                               " points exceeds the limit of " + std::to_string(max_generated_points));
+    return points;
 }
 
 void read_material(Object& obj, HairDesc& h) {
@@ -363,8 +365,10 @@ void read_material(Object& obj, HairDesc& h) {
     obj.number("transparency", h.transparency, unit_interval);
 }
 
-HairDesc read_hair(Object& obj, size_t mesh_count) {
+// `generated_points` accumulates the points of the scene's generator entries, bounded like one entry's.
+HairDesc read_hair(Object& obj, size_t mesh_count, uint64_t& generated_points) {
     HairDesc h;
+    uint64_t points = 0;
     bool has_file = obj.has("file"), has_gen = obj.has("generator");
     if (has_file && has_gen) obj.ctx().error(obj.path(), "has both \"file\" and \"generator\" (expected one of them)");
     if (!has_file && !has_gen) obj.ctx().error(obj.path(), "expected a \"file\" or a \"generator\" key");
@@ -405,7 +409,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         }
         obj.number("coverage_deg", s.coverage_deg, Range{0.0, 180.0, true, false});
         if (obj.has("mesh")) s.mesh = read_mesh_index(obj, mesh_count);
-        check_point_total(obj, s.count, s.segments);
+        points = check_point_total(obj, s.count, s.segments);
         break;
     }
     case HairSourceKind::fur: {
@@ -417,7 +421,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         obj.integer("segments", f.segments, 1, max_segments);
         obj.number("length", f.length, positive);
         obj.number("bend", f.bend, unit_interval);
-        check_point_total(obj, f.count, f.segments);
+        points = check_point_total(obj, f.count, f.segments);
         break;
     }
     case HairSourceKind::grass: {
@@ -429,10 +433,15 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         obj.number("height", g.height, positive);
         obj.number("height_jitter", g.height_jitter, unit_interval);
         obj.number("bend", g.bend, unit_interval);
-        check_point_total(obj, g.count, g.segments);
+        points = check_point_total(obj, g.count, g.segments);
         break;
     }
     }
+    generated_points += points;
+    if (generated_points > max_generated_points)
+        obj.ctx().error(obj.path(), "the generator entries up to this one need " + std::to_string(generated_points) +
+                                        " points together, more than the limit of " +
+                                        std::to_string(max_generated_points));
     read_material(obj, h);
     return h;
 }
@@ -454,7 +463,9 @@ Scene read_scene(Object& root) {
     // Meshes before hair: hair entries refer to meshes by index (nlohmann's object iteration order is by key,
     // so the order of reading is set here, not by the file).
     for_each_entry(root, "meshes", [&](Object& o, size_t) { s.meshes.push_back(read_mesh(o)); });
-    for_each_entry(root, "hair", [&](Object& o, size_t) { s.hair.push_back(read_hair(o, s.meshes.size())); });
+    uint64_t generated_points = 0;
+    for_each_entry(root, "hair",
+                   [&](Object& o, size_t) { s.hair.push_back(read_hair(o, s.meshes.size(), generated_points)); });
     return s;
 }
 

@@ -55,6 +55,11 @@ struct MeshDesc {
 // Built-in strand generators (engine/scene/generators.h).
 enum class HairSourceKind { file, scalp, fur, grass };
 
+// The most points (count x (segments + 1)) that one generator entry, and all of a scene's generator entries
+// together, may ask for: 2^25 points is about 1 GiB of CPU memory with their attributes and 512 MiB on the GPU,
+// ten times a dense groom. Checked by the scene parser (naming the field) and again by the generators.
+constexpr uint64_t max_generated_points = uint64_t{1} << 25;
+
 struct ScalpParams {          // hair growing from a sphere's upper part, or from a mesh's surface
     uint32_t count = 10000;
     uint32_t segments = 16;

@@ -32,6 +32,12 @@ static Result<StrandSet> load_strand_file(const std::filesystem::path& path) {
     return fail(path.filename().string() + ": file: unknown strand format '" + ext + "' (expected .hair or .tfx)");
 }
 
+// A generator's error prefixed with the entry it came from.
+static Result<StrandSet> named(const std::string& name, Result<StrandSet> r) {
+    if (!r) return fail(name + ": " + r.error().message);
+    return r;
+}
+
 Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void(const std::string&)>& progress) {
     auto say = [&](const std::string& s) {
         if (progress) progress(s);
@@ -91,20 +97,24 @@ Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void
                 say("growing " + name);
                 Mesh on;
                 if (d.scalp.mesh) on = entry_mesh(*d.scalp.mesh);
-                s = generate_scalp(d.scalp, d.seed, d.scalp.mesh ? &on : nullptr);
+                FF_TRY(grown, named(name, generate_scalp(d.scalp, d.seed, d.scalp.mesh ? &on : nullptr)));
+                s = std::move(grown);
                 break;
             }
             case HairSourceKind::fur: {
                 name = "hair[" + std::to_string(h) + "] (fur)";
                 say("growing " + name);
-                s = generate_fur(d.fur, d.seed, entry_mesh(d.fur.mesh));
+                FF_TRY(grown, named(name, generate_fur(d.fur, d.seed, entry_mesh(d.fur.mesh))));
+                s = std::move(grown);
                 break;
             }
-            case HairSourceKind::grass:
+            case HairSourceKind::grass: {
                 name = "hair[" + std::to_string(h) + "] (grass)";
                 say("growing " + name);
-                s = generate_grass(d.grass, d.seed);
+                FF_TRY(grown, named(name, generate_grass(d.grass, d.seed)));
+                s = std::move(grown);
                 break;
+            }
         }
         auto ok = validate(s, name);
         if (!ok) return std::unexpected(ok.error());

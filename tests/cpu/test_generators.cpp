@@ -89,9 +89,9 @@ TEST(Pcg32, MatchesReferenceImplementation) {
 
 TEST(Scalp, DeterministicPerSeed) {
     const ScalpParams p = small_scalp();
-    const StrandSet a = generate_scalp(p, 7, nullptr);
-    const StrandSet b = generate_scalp(p, 7, nullptr);
-    const StrandSet c = generate_scalp(p, 8, nullptr);
+    const StrandSet a = generate_scalp(p, 7, nullptr).value();
+    const StrandSet b = generate_scalp(p, 7, nullptr).value();
+    const StrandSet c = generate_scalp(p, 8, nullptr).value();
     EXPECT_EQ(a.first, b.first);
     EXPECT_EQ(a.points, b.points);
     ASSERT_EQ(a.points.size(), c.points.size());
@@ -103,7 +103,7 @@ TEST(Scalp, CountsAndEmptyAttributes) {
     ScalpParams p = small_scalp();
     p.count = 123;
     p.segments = 7;
-    const StrandSet s = generate_scalp(p, 1, nullptr);
+    const StrandSet s = generate_scalp(p, 1, nullptr).value();
     ASSERT_EQ(s.strand_count(), 123u);
     ASSERT_EQ(s.point_count(), 123u * 8u);
     for (size_t i = 0; i < s.strand_count(); ++i) ASSERT_EQ(s.first[i + 1] - s.first[i], 8u);
@@ -116,7 +116,7 @@ TEST(Scalp, CountsAndEmptyAttributes) {
 TEST(Scalp, RootsOnSphereWithinCoverage) {
     ScalpParams p = small_scalp();
     p.coverage_deg = 70.0f;
-    const StrandSet s = generate_scalp(p, 3, nullptr);
+    const StrandSet s = generate_scalp(p, 3, nullptr).value();
     const float cos_max = std::cos(70.0f * 3.14159265f / 180.0f);
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 d = s.points[s.first[i]] - p.sphere_center;
@@ -132,7 +132,7 @@ TEST(Scalp, RootsUniformByArea) {
     p.count = 20000;
     p.segments = 1;
     p.coverage_deg = 90.0f;
-    const StrandSet s = generate_scalp(p, 11, nullptr);
+    const StrandSet s = generate_scalp(p, 11, nullptr).value();
     size_t inner = 0;
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 d = glm::normalize(s.points[s.first[i]] - p.sphere_center);
@@ -151,7 +151,7 @@ TEST(Scalp, ArcLengthWithinJitter) {
         SCOPED_TRACE("fall " + std::to_string(fall));
         ScalpParams p = small_scalp();
         p.fall = fall;
-        const StrandSet s = generate_scalp(p, 5, nullptr);
+        const StrandSet s = generate_scalp(p, 5, nullptr).value();
         float lo = 1e9f, hi = 0.0f;
         for (size_t i = 0; i < s.strand_count(); ++i) {
             const float len = arc_length(s, i);
@@ -178,7 +178,7 @@ TEST(Scalp, NoPointInsideTheSphere) {
             p.curl_period = 0.05f;
             p.wave = 0.02f;
             p.length = length;
-            const StrandSet s = generate_scalp(p, 9, nullptr);
+            const StrandSet s = generate_scalp(p, 9, nullptr).value();
             for (size_t i = 0; i < s.strand_count(); ++i) {
                 for (uint32_t k = s.first[i] + 1; k < s.first[i + 1]; ++k) {
                     const float r = glm::length(s.points[k] - p.sphere_center);
@@ -196,7 +196,7 @@ TEST(Scalp, NoPointInsideTheSphere) {
 TEST(Scalp, FallZeroIsStraightAlongNormal) {
     ScalpParams p = small_scalp();
     p.fall = 0.0f;
-    const StrandSet s = generate_scalp(p, 2, nullptr);
+    const StrandSet s = generate_scalp(p, 2, nullptr).value();
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 root = s.points[s.first[i]];
         const glm::vec3 n = glm::normalize(root - p.sphere_center);
@@ -210,7 +210,7 @@ TEST(Scalp, FallBendsTowardMinusY) {
     auto mean_tip_dy = [](float fall) {
         ScalpParams p = small_scalp();
         p.fall = fall;
-        const StrandSet s = generate_scalp(p, 4, nullptr);
+        const StrandSet s = generate_scalp(p, 4, nullptr).value();
         double sum = 0.0;
         for (size_t i = 0; i < s.strand_count(); ++i) sum += s.points[s.first[i + 1] - 1].y - s.points[s.first[i]].y;
         return sum / double(s.strand_count());
@@ -227,7 +227,7 @@ TEST(Scalp, CurlOffsetsAroundTheAxis) {
     p.curl = 0.02f;
     p.curl_period = 0.05f;
     p.segments = 64;
-    const StrandSet s = generate_scalp(p, 6, nullptr);
+    const StrandSet s = generate_scalp(p, 6, nullptr).value();
     double sum = 0.0;
     size_t n = 0;
     for (size_t i = 0; i < s.strand_count(); ++i) {
@@ -249,7 +249,7 @@ TEST(Scalp, OnMeshUsesUpwardTrianglesOnly) {
     for (int i = 3; i < 6; ++i) m.normals[i] = {0, -1, 0};
     ScalpParams p = small_scalp();
     p.count = 500;
-    const StrandSet s = generate_scalp(p, 1, &m);
+    const StrandSet s = generate_scalp(p, 1, &m).value();
     ASSERT_EQ(s.strand_count(), 500u);
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 r = s.points[s.first[i]];
@@ -264,7 +264,8 @@ TEST(Fur, DeterministicAndCounts) {
     FurParams p;
     p.count = 300;
     p.segments = 5;
-    const StrandSet a = generate_fur(p, 1, m), b = generate_fur(p, 1, m), c = generate_fur(p, 2, m);
+    const StrandSet a = generate_fur(p, 1, m).value(), b = generate_fur(p, 1, m).value();
+    const StrandSet c = generate_fur(p, 2, m).value();
     ASSERT_EQ(a.strand_count(), 300u);
     ASSERT_EQ(a.point_count(), 300u * 6u);
     EXPECT_EQ(a.points, b.points);
@@ -278,7 +279,7 @@ TEST(Fur, RootsAreAreaWeighted) {
     FurParams p;
     p.count = 40000;
     p.segments = 1;
-    const StrandSet s = generate_fur(p, 17, m);
+    const StrandSet s = generate_fur(p, 17, m).value();
     size_t small = 0, big = 0;
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 r = s.points[s.first[i]];
@@ -309,7 +310,7 @@ TEST(Fur, GrowsAlongNormalAndBends) {
     p.segments = 4;
     p.length = 0.1f;
     p.bend = 0.0f;
-    const StrandSet s = generate_fur(p, 3, m);
+    const StrandSet s = generate_fur(p, 3, m).value();
     for (size_t i = 0; i < s.strand_count(); ++i) {
         const glm::vec3 root = s.points[s.first[i]];
         const glm::vec3 d = s.points[s.first[i + 1] - 1] - root;
@@ -320,7 +321,7 @@ TEST(Fur, GrowsAlongNormalAndBends) {
         ASSERT_LE(len, 1.1f * p.length * 1.001f);
     }
     p.bend = 1.0f;
-    const StrandSet bent = generate_fur(p, 3, m);
+    const StrandSet bent = generate_fur(p, 3, m).value();
     double straight_dy = 0.0, bent_dy = 0.0;
     for (size_t i = 0; i < s.strand_count(); ++i) {
         straight_dy += s.points[s.first[i + 1] - 1].y - s.points[s.first[i]].y;
@@ -334,7 +335,7 @@ TEST(Fur, MeshWithoutAreaGivesNothing) {
     m.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};  // collinear
     m.indices = {0, 1, 2, 0, 1, 7};                 // second triangle has an out-of-range index
     FurParams p;
-    const StrandSet s = generate_fur(p, 1, m);
+    const StrandSet s = generate_fur(p, 1, m).value();
     EXPECT_EQ(s.strand_count(), 0u);
     EXPECT_TRUE(validate(s, "fur"));
 }
@@ -348,9 +349,9 @@ TEST(Grass, DeterministicCountsAndPlacement) {
     p.height = 0.3f;
     p.height_jitter = 0.4f;
     p.bend = 0.5f;
-    const StrandSet s = generate_grass(p, 21);
-    EXPECT_EQ(s.points, generate_grass(p, 21).points);
-    EXPECT_NE(s.points, generate_grass(p, 22).points);
+    const StrandSet s = generate_grass(p, 21).value();
+    EXPECT_EQ(s.points, generate_grass(p, 21).value().points);
+    EXPECT_NE(s.points, generate_grass(p, 22).value().points);
     ASSERT_EQ(s.strand_count(), 5000u);
     ASSERT_EQ(s.point_count(), 5000u * 7u);
     float lo = 1e9f, hi = 0.0f;
@@ -455,3 +456,38 @@ TEST(StrandHelpers, ValidateNamesTheField) {
     s.first.clear();
     expect(s, "s: first");
 }
+
+namespace ff {
+namespace {
+
+// Within each field's limit, but billions of points together: refused before anything is allocated.
+TEST(GeneratorLimits, PointTotalIsBoundedBeforeAllocating) {
+    GrassParams g;
+    g.count = 10'000'000;
+    g.segments = 400;
+    auto r = generate_grass(g, 1);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "count x (segments + 1) = 10000000 x 401 = 4010000000 points exceeds the limit of " +
+                                     std::to_string(max_generated_points));
+    ScalpParams s;
+    s.count = 10'000'000;
+    s.segments = 1000;
+    EXPECT_FALSE(generate_scalp(s, 1, nullptr));
+    FurParams f;
+    f.count = 10'000'000;
+    f.segments = 100;
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
+    m.normals = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+    m.indices = {0, 2, 1};
+    EXPECT_FALSE(generate_fur(f, 1, m));
+    // Below the limit: generated as before.
+    g.count = 1000;
+    g.segments = 3;
+    auto ok = generate_grass(g, 1);
+    ASSERT_TRUE(ok) << ok.error().message;
+    EXPECT_EQ(ok->points.size(), 4000u);
+}
+
+}  // namespace
+}  // namespace ff

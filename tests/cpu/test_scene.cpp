@@ -361,6 +361,19 @@ TEST(Scene, DeepNestingIsRejected) {
     EXPECT_NE(msg.find("nested deeper"), std::string::npos) << msg;
 }
 
+// A generator's count and segments within their own limits, but billions of points: the parser names the entry.
+TEST(Scene, GeneratorPointTotalIsBounded) {
+    std::string msg = error_of(R"({"hair": [{"generator": "grass", "count": 10000000, "segments": 400}]})");
+    EXPECT_EQ(msg, "scene.json: hair[0].count: count x (segments + 1) = 10000000 x 401 = 4010000000 points exceeds the "
+                   "limit of " + std::to_string(max_generated_points)) << msg;
+    // Each entry within the limit, together over it.
+    const std::string half = R"({"generator": "grass", "count": 4000000, "segments": 4})";  // 20M points
+    msg = error_of(R"({"hair": [)" + half + ", " + half + "]}");
+    EXPECT_NE(msg.find("scene.json: hair[1]: the generator entries up to this one need 40000000 points"),
+              std::string::npos) << msg;
+    EXPECT_EQ(error_of(R"({"hair": [)" + half + "]}"), "(parsed without error)");
+}
+
 // Values from the file are echoed quoted, escaped and shortened: an error stays one readable line.
 TEST(Scene, EchoedValuesAreEscapedAndShort) {
     std::string msg = error_of(R"({"lights": [{"type": "spot\n\u001b[2J"}]})");
