@@ -3,7 +3,8 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -68,11 +69,9 @@ static std::string json_escape(const std::string& s) {
     return o;
 }
 
-static Result<void> write_stats(const std::string& path, const FrameStats& s) {
-    std::string tmp = path + ".tmp";
+static std::string stats_json(const FrameStats& s) {
+    std::ostringstream f;
     {
-        std::ofstream f(tmp);
-        if (!f) return fail(path + ": cannot open for writing");
         f << "{\n  \"device\": \"" << json_escape(s.device) << "\",\n  \"surface_path\": \"" << s.surface_path
           << "\",\n  \"width\": " << s.width << ", \"height\": " << s.height << ",\n  \"passes_ms\": {";
         for (size_t i = 0; i < s.passes.size(); ++i)
@@ -84,15 +83,8 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
           << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes << ",\n  \"lod\": {\"strands\": "
           << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
           << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";
-        if (!f) return fail(path + ": write failed");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        return fail(path + ": cannot rename the temporary file into place");
-    }
-    return {};
+    return f.str();
 }
 
 static double median(std::vector<double> v) {
@@ -246,6 +238,16 @@ int main(int argc, char** argv) {
         return 1;
     };
 
+    // Every output is checked before any work, so that a bad --stats path does not cost a render, and is
+    // written under a temporary name and moved into place with the others at the end: all outputs or none.
+    if (auto ok = check_frame_path(output); !ok) return error({"--output: " + ok.error().message});
+    if (!stats_path.empty()) {
+        if (auto ok = check_output_path(stats_path); !ok) return error({"--stats: " + ok.error().message});
+        std::error_code ec1, ec2;
+        if (std::filesystem::weakly_canonical(stats_path, ec1) == std::filesystem::weakly_canonical(output, ec2))
+            return error({"--stats: " + stats_path + " is also the --output image"});
+    }
+
     Scene scene;
     if (scene_path.empty()) {
         scene = default_scene();
@@ -318,12 +320,23 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "filiform-render: warning: %llu fragment(s) dropped: a single image row exceeds the "
                          "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
     }
-    auto written = write_frame(output, *image);
-    if (!written) return error(written.error());
-    say("wrote " + output);
+    auto staged_image = stage_frame(output, *image);
+    if (!staged_image) return error(staged_image.error());
+    std::optional<StagedFile> staged_stats;
     if (!stats_path.empty()) {
-        auto ok = write_stats(stats_path, stats);
-        if (!ok) return error(ok.error());
+        auto s = stage_text(stats_path, stats_json(stats));
+        if (!s) return error(s.error());
+        staged_stats.emplace(std::move(*s));
     }
+    // Both are complete: only the renames are left, and a failed second one takes the first back.
+    if (auto ok = staged_image->commit(); !ok) return error(ok.error());
+    if (staged_stats) {
+        if (auto ok = staged_stats->commit(); !ok) {
+            std::error_code ec;
+            std::filesystem::remove(output, ec);
+            return error(ok.error());
+        }
+    }
+    say("wrote " + output);
     return (*ctx)->validation_messages() > 0 ? 3 : 0;
 }

@@ -5,14 +5,11 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <climits>
 #include <cmath>
 #include <string>
 #include <system_error>
-
-#include <unistd.h>
 
 namespace ff {
 namespace {
@@ -40,26 +37,6 @@ std::string oiio_error(const T* obj) {
     std::ranges::replace(e, '\n', ' ');
     return e;
 }
-
-// A name in the destination folder (so the final rename stays within one file system and is atomic) that no
-// concurrent writer, in this process or another, picks too. The real extension stays last, for OIIO's sake.
-fs::path temp_name_for(const fs::path& path) {
-    static std::atomic<uint64_t> counter{0};
-    std::string name = "." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter.fetch_add(1)) + path.extension().string();
-    return path.parent_path() / name;
-}
-
-// Removes the temporary file unless the write got all the way to the rename.
-struct TempFile {
-    fs::path path;
-    bool keep = false;
-    ~TempFile() {
-        if (keep) return;
-        std::error_code ec;
-        fs::remove(path, ec);
-    }
-};
 
 float clamp01(float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); }
 uint8_t to_u8(float v01) { return static_cast<uint8_t>(std::lround(v01 * 255.0f)); }
@@ -130,7 +107,19 @@ Result<void> write_with_oiio(const fs::path& final_path, const fs::path& temp_pa
 
 }  // namespace
 
+Result<void> check_frame_path(const std::filesystem::path& path) {
+    if (format_of(path) == Format::unknown)
+        return fail(path.string() + ": cannot write: unsupported image extension \"" + path.extension().string() +
+                    "\" (expected .png or .exr)");
+    return check_output_path(path);
+}
+
 Result<void> write_frame(const std::filesystem::path& path, const FrameImage& frame) {
+    FF_TRY(staged, stage_frame(path, frame));
+    return staged.commit();
+}
+
+Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame) {
     const std::string name = path.string();
     const Format format = format_of(path);
     if (format == Format::unknown)
@@ -153,12 +142,9 @@ Result<void> write_frame(const std::filesystem::path& path, const FrameImage& fr
         return fail(name + ": cannot write: the folder " + dir.string() + " does not exist");
     if (fs::is_directory(path, ec)) return fail(name + ": cannot write: it is a folder");
 
-    TempFile temp{temp_name_for(path)};
-    if (auto r = write_with_oiio(path, temp.path, frame, format); !r) return r;
-    fs::rename(temp.path, path, ec);
-    if (ec) return fail(name + ": cannot write: renaming the temporary file failed: " + ec.message());
-    temp.keep = true;
-    return {};
+    StagedFile staged(path);
+    if (auto r = write_with_oiio(path, staged.temp_path(), frame, format); !r) return std::unexpected(r.error());
+    return staged;
 }
 
 Result<FrameImage> read_frame(const std::filesystem::path& path) {

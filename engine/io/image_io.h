@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "core/result.h"
+#include "io/output_file.h"
 
 namespace ff {
 
@@ -23,6 +24,13 @@ struct FrameImage {
 // at all: it is written under a temporary name in the same folder and renamed into place. depth may be empty
 // (no Z channel in an EXR; a PNG never has one); otherwise it must have width * height entries, like rgba.
 Result<void> write_frame(const std::filesystem::path& path, const FrameImage& frame);
+
+// The same write, left under its temporary name until the caller commits it: for writing several outputs and
+// then moving them all into place.
+Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame);
+
+// What can be checked before rendering: a .png or .exr extension, and check_output_path (output_file.h).
+Result<void> check_frame_path(const std::filesystem::path& path);
 
 // Reads a .png (converted to linear premultiplied; depth stays empty) or an .exr (depth filled from a "Z" channel
 // when there is one, else empty). Gray and gray+alpha PNGs are expanded to RGB; a missing alpha reads as 1.

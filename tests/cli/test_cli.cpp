@@ -1,6 +1,7 @@
 // Command-line tests: the real filiform-render binary on bad and good input.
 // A bad input must exit non-zero with exactly one stderr line containing "error" that names the file (where
 // there is one) and the offending field, and must leave nothing in the output folder: no image, no temporary.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -253,6 +254,56 @@ TEST_F(Cli, BadDeepOpacitySettings) {
     expect_rejected("--hair-shadows dom --dom-pcf 40", {"dom-pcf"});
     expect_rejected("--hair-shadows dom --dom-growth 0.5", {"--dom-growth"});
     expect_rejected("--hair-shadows dom --dom-layers 99", {"dom-layers"});
+}
+
+// --- hostile input (issue 14) ---
+
+TEST_F(Cli, SceneFileThatIsADeviceOrFifo) {
+    expect_rejected("/dev/zero", {"/dev/zero", "a character device, not a regular file"});
+    fs::path fifo = in() / "pipe.json";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    expect_rejected(quoted(fifo), {"pipe.json", "a FIFO, not a regular file"});
+}
+
+TEST_F(Cli, EscapeSequencesInValuesStayOnOneLine) {
+    expect_rejected(scene("{\"lights\": [{\"type\": \"spot\\n\\u001b[2Jgone\"}]}"),
+                    {"scene.json", "lights[0].type", "\\n\\x1b[2Jgone"});
+    EXPECT_EQ(read_text(dir_ / "stderr.txt").find('\x1b'), std::string::npos);
+}
+
+TEST_F(Cli, GeneratorPointTotalOverTheLimit) {
+    expect_rejected(scene(R"({"hair": [{"generator": "grass", "count": 10000000, "segments": 400}]})"),
+                    {"scene.json", "hair[0].count", "exceeds the limit"});
+}
+
+// A --stats path that cannot be written is found before rendering, and no image is left behind.
+TEST_F(Cli, StatsPathCheckedBeforeRendering) {
+    expect_rejected("--stats " + quoted(out() / "missing" / "stats.json"), {"--stats", "does not exist"});
+    expect_rejected("--stats " + quoted(out()), {"--stats", "a folder"});
+    expect_rejected("--stats /proc/stats.json", {"--stats", "/proc"});
+    expect_rejected("--stats " + quoted(out() / "image.png"), {"--stats", "--output"});
+}
+
+TEST_F(Cli, OutputPathCheckedBeforeRendering) {
+    CliRun r = run("-q -o " + quoted(out() / "missing" / "image.png"));
+    EXPECT_EQ(r.status, 1);
+    ASSERT_EQ(r.error_lines.size(), 1u) << r.err;
+    EXPECT_NE(r.error_lines[0].find("--output"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(out()));
+}
+
+// 251 characters + ".png" is the longest legal name; its temporary name must not be longer than the limit.
+TEST_F(Cli, LongestLegalOutputName) {
+    fs::path png = out() / (std::string(251, 'n') + ".png");
+    fs::path stats = out() / (std::string(250, 's') + ".json");
+    CliRun r = run("-q --width 32 --height 24 --shadow-res 256 --no-hair -o " + quoted(png) + " --stats " +
+                   quoted(stats));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::is_regular_file(png));
+    EXPECT_TRUE(fs::is_regular_file(stats));
+    size_t n = 0;
+    for ([[maybe_unused]] auto& e : fs::directory_iterator(out())) ++n;
+    EXPECT_EQ(n, 2u);  // no temporaries
 }
 
 // --- good runs ---

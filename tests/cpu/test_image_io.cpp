@@ -234,6 +234,51 @@ TEST(ImageIo, UnwritableFolderFailsCleanly) {
     EXPECT_TRUE(fs::is_empty(ro));
 }
 
+// The temporary name adds ".tmpPID-N.png" to the name: a legal 250-byte name must still work.
+TEST(ImageIo, LongestLegalNameIsWritten) {
+    TempDir dir;
+    for (size_t len : {size_t(200), size_t(251)}) {  // 251 + ".png" = 255 bytes, the limit
+        fs::path path = dir.path() / (std::string(len, 'n') + ".png");
+        auto r = write_frame(path, make_frame(2, 2));
+        ASSERT_TRUE(r) << r.error().message;
+        EXPECT_TRUE(fs::is_regular_file(path));
+        auto staged = stage_text(dir.path() / (std::string(len - 1, 's') + ".json"), "{}\n");
+        ASSERT_TRUE(staged) << staged.error().message;
+        EXPECT_LE(staged->temp_path().filename().string().size(), 255u);
+        ASSERT_TRUE(staged->commit());
+    }
+    EXPECT_EQ(dir.entries(), 4u);  // the outputs, no temporaries
+}
+
+// Output paths checked before the work that produces them.
+TEST(ImageIo, CheckOutputPathSaysWhatIsWrong) {
+    TempDir dir;
+    EXPECT_TRUE(check_output_path(dir.path() / "fine.json"));
+    EXPECT_TRUE(check_frame_path(dir.path() / "fine.png"));
+    auto expect_refused = [](const Result<void>& r, const std::string& what) {
+        ASSERT_FALSE(r) << what;
+        EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
+        EXPECT_NE(r.error().message.find("cannot write"), std::string::npos) << r.error().message;
+    };
+    expect_refused(check_output_path(dir.path() / "missing" / "s.json"), "does not exist");
+    expect_refused(check_output_path(dir.path()), "a folder");
+    expect_refused(check_output_path("/dev/null"), "a character device");
+    expect_refused(check_output_path("/proc/stats.json"), "cannot create a file in the folder /proc");
+    expect_refused(check_output_path(dir.path() / std::string(256, 'x')), "longer than 255 bytes");
+    expect_refused(check_frame_path(dir.path() / "image.tif"), "unsupported image extension");
+    EXPECT_EQ(dir.entries(), 0u);  // the probes are gone
+}
+
+TEST(ImageIo, StagedFileIsRemovedUnlessCommitted) {
+    TempDir dir;
+    {
+        auto staged = stage_text(dir.path() / "a.json", "{}");
+        ASSERT_TRUE(staged) << staged.error().message;
+        EXPECT_TRUE(fs::exists(staged->temp_path()));
+    }
+    EXPECT_EQ(dir.entries(), 0u);
+}
+
 TEST(ImageIo, InconsistentFrameFails) {
     TempDir dir;
     FrameImage f = make_frame(2, 2);
