@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "core/text.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
             if (m == "rayquery") settings.surfaces = SurfacePath::rayquery;
             else if (m == "bvh") settings.surfaces = SurfacePath::bvh;
             else if (m == "auto") settings.surfaces = SurfacePath::automatic;
-            else return bad("--surfaces: expects rayquery, bvh or auto, got '" + m + "'");
+            else return bad("--surfaces: expects rayquery, bvh or auto, got " + quote_value(m));
         } else if (a == "--shadow-res") {
             if (!uint_opt(settings.shadow_res)) return bad("--shadow-res: expects a positive integer");
         } else if (a == "--pcf") {
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
             else if (m == "zbuffer") settings.method = Method::zbuffer;
             else if (m == "wboit") settings.method = Method::wboit;
             else if (m == "raytrace") settings.method = Method::raytrace;
-            else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got '" + m + "'");
+            else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got " + quote_value(m));
         } else if (a == "--max-per-pixel") {
             if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
         } else if (a == "--fragment-budget") {
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
             if (m == "dom") settings.hair_shadow_mode = HairShadowMode::dom;
             else if (m == "binary") settings.hair_shadow_mode = HairShadowMode::binary;
             else if (m != "none" && m != "off" && m != "on")
-                return bad("--hair-shadows: expects dom, binary or none, got '" + m + "'");
+                return bad("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
             settings.hair_shadows = m != "none" && m != "off";
         } else if (a == "--dom-layers") {
             if (!uint_opt(settings.dom_layers)) return bad("--dom-layers: expects a positive integer");
@@ -201,12 +202,12 @@ int main(int argc, char** argv) {
         } else if (a == "--shadow-cache") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--shadow-cache: expects on or off, got '" + m + "'");
+            if (m != "on" && m != "off") return bad("--shadow-cache: expects on or off, got " + quote_value(m));
             settings.cache_shadows = m == "on";
         } else if (a == "--lod") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--lod: expects on or off, got '" + m + "'");
+            if (m != "on" && m != "off") return bad("--lod: expects on or off, got " + quote_value(m));
             settings.lod = m == "on";
         } else if (a == "--lod-px") {
             if (!float_opt(settings.lod_px, 1e-30f, 64.0f)) return bad("--lod-px: expects a number in (0, 64]");
@@ -223,11 +224,11 @@ int main(int argc, char** argv) {
         } else if (a == "-q" || a == "--quiet") {
             quiet = true;
         } else if (!a.empty() && a[0] == '-') {
-            return bad("unknown option '" + a + "' (see --help)");
+            return bad("unknown option " + quote_value(a) + " (see --help)");
         } else if (scene_path.empty()) {
             scene_path = a;
         } else {
-            return bad("more than one scene file given ('" + scene_path + "', '" + a + "')");
+            return bad("more than one scene file given (" + quote_value(scene_path) + ", " + quote_value(a) + ")");
         }
     }
     auto say = [&](const std::string& s) {
