@@ -3,11 +3,13 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
 
+#include "core/text.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
@@ -73,11 +75,9 @@ static std::string json_escape(const std::string& s) {
     return o;
 }
 
-static Result<void> write_stats(const std::string& path, const FrameStats& s) {
-    std::string tmp = path + ".tmp";
+static std::string stats_json(const FrameStats& s) {
+    std::ostringstream f;
     {
-        std::ofstream f(tmp);
-        if (!f) return fail(path + ": cannot open for writing");
         f << "{\n  \"device\": \"" << json_escape(s.device) << "\",\n  \"surface_path\": \"" << s.surface_path
           << "\",\n  \"width\": " << s.width << ", \"height\": " << s.height << ",\n  \"passes_ms\": {";
         for (size_t i = 0; i < s.passes.size(); ++i)
@@ -94,15 +94,8 @@ static Result<void> write_stats(const std::string& path, const FrameStats& s) {
           << ",\n  \"lod\": {\"strands\": "
           << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
           << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";
-        if (!f) return fail(path + ": write failed");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        return fail(path + ": cannot rename the temporary file into place");
-    }
-    return {};
+    return f.str();
 }
 
 static double median(std::vector<double> v) {
@@ -173,7 +166,7 @@ int main(int argc, char** argv) {
             if (m == "rayquery") settings.surfaces = SurfacePath::rayquery;
             else if (m == "bvh") settings.surfaces = SurfacePath::bvh;
             else if (m == "auto") settings.surfaces = SurfacePath::automatic;
-            else return bad("--surfaces: expects rayquery, bvh or auto, got '" + m + "'");
+            else return bad("--surfaces: expects rayquery, bvh or auto, got " + quote_value(m));
         } else if (a == "--shadow-res") {
             if (!uint_opt(settings.shadow_res)) return bad("--shadow-res: expects a positive integer");
         } else if (a == "--pcf") {
@@ -190,14 +183,14 @@ int main(int argc, char** argv) {
             else if (m == "zbuffer") settings.method = Method::zbuffer;
             else if (m == "wboit") settings.method = Method::wboit;
             else if (m == "raytrace") settings.method = Method::raytrace;
-            else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got '" + m + "'");
+            else return bad("--method: expects blend, unsorted, zbuffer, wboit or raytrace, got " + quote_value(m));
         } else if (a == "--visibility") {
             const char* v = value();
             std::string m = v ? v : "";
             if (m == "mask") settings.visibility = Visibility::mask;
             else if (m == "independent") settings.visibility = Visibility::independent;
             else if (m == "lists") settings.visibility = Visibility::lists;
-            else return bad("--visibility: expects mask, independent or lists, got '" + m + "'");
+            else return bad("--visibility: expects mask, independent or lists, got " + quote_value(m));
         } else if (a == "--max-per-pixel") {
             if (!uint_opt(settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
         } else if (a == "--fragment-budget") {
@@ -210,7 +203,7 @@ int main(int argc, char** argv) {
             if (m == "dom") settings.hair_shadow_mode = HairShadowMode::dom;
             else if (m == "binary") settings.hair_shadow_mode = HairShadowMode::binary;
             else if (m != "none" && m != "off" && m != "on")
-                return bad("--hair-shadows: expects dom, binary or none, got '" + m + "'");
+                return bad("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
             settings.hair_shadows = m != "none" && m != "off";
         } else if (a == "--dom-layers") {
             if (!uint_opt(settings.dom_layers)) return bad("--dom-layers: expects a positive integer");
@@ -226,12 +219,12 @@ int main(int argc, char** argv) {
         } else if (a == "--shadow-cache") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--shadow-cache: expects on or off, got '" + m + "'");
+            if (m != "on" && m != "off") return bad("--shadow-cache: expects on or off, got " + quote_value(m));
             settings.cache_shadows = m == "on";
         } else if (a == "--lod") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--lod: expects on or off, got '" + m + "'");
+            if (m != "on" && m != "off") return bad("--lod: expects on or off, got " + quote_value(m));
             settings.lod = m == "on";
         } else if (a == "--lod-px") {
             if (!float_opt(settings.lod_px, 1e-30f, 64.0f)) return bad("--lod-px: expects a number in (0, 64]");
@@ -248,11 +241,11 @@ int main(int argc, char** argv) {
         } else if (a == "-q" || a == "--quiet") {
             quiet = true;
         } else if (!a.empty() && a[0] == '-') {
-            return bad("unknown option '" + a + "' (see --help)");
+            return bad("unknown option " + quote_value(a) + " (see --help)");
         } else if (scene_path.empty()) {
             scene_path = a;
         } else {
-            return bad("more than one scene file given ('" + scene_path + "', '" + a + "')");
+            return bad("more than one scene file given (" + quote_value(scene_path) + ", " + quote_value(a) + ")");
         }
     }
     auto say = [&](const std::string& s) {
@@ -262,6 +255,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "filiform-render: error: %s\n", e.message.c_str());
         return 1;
     };
+
+    // Every output is checked before any work, so that a bad --stats path does not cost a render, and is
+    // written under a temporary name and moved into place with the others at the end: all outputs or none.
+    if (auto ok = check_frame_path(output); !ok) return error({"--output: " + ok.error().message});
+    if (!stats_path.empty()) {
+        if (auto ok = check_output_path(stats_path); !ok) return error({"--stats: " + ok.error().message});
+        std::error_code ec1, ec2;
+        if (std::filesystem::weakly_canonical(stats_path, ec1) == std::filesystem::weakly_canonical(output, ec2))
+            return error({"--stats: " + stats_path + " is also the --output image"});
+    }
 
     Scene scene;
     if (scene_path.empty()) {
@@ -345,12 +348,23 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "filiform-render: warning: %llu fragment(s) dropped: a single image row exceeds the "
                          "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
     }
-    auto written = write_frame(output, *image);
-    if (!written) return error(written.error());
-    say("wrote " + output);
+    auto staged_image = stage_frame(output, *image);
+    if (!staged_image) return error(staged_image.error());
+    std::optional<StagedFile> staged_stats;
     if (!stats_path.empty()) {
-        auto ok = write_stats(stats_path, stats);
-        if (!ok) return error(ok.error());
+        auto s = stage_text(stats_path, stats_json(stats));
+        if (!s) return error(s.error());
+        staged_stats.emplace(std::move(*s));
     }
+    // Both are complete: only the renames are left, and a failed second one takes the first back.
+    if (auto ok = staged_image->commit(); !ok) return error(ok.error());
+    if (staged_stats) {
+        if (auto ok = staged_stats->commit(); !ok) {
+            std::error_code ec;
+            std::filesystem::remove(output, ec);
+            return error(ok.error());
+        }
+    }
+    say("wrote " + output);
     return (*ctx)->validation_messages() > 0 ? 3 : 0;
 }

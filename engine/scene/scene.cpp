@@ -20,6 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/text.h"
+#include "io/file_read.h"
+
 namespace ff {
 namespace {
 
@@ -37,7 +40,6 @@ struct ParseFailure {
 constexpr double max_magnitude = 1e18;
 constexpr uint32_t max_count = 10'000'000;
 constexpr uint32_t max_segments = 1000;
-constexpr uint64_t max_points = std::numeric_limits<uint32_t>::max();  // point indices are 32-bit
 constexpr int max_json_depth = 64;  // the format nests 4 deep; this only stops pathological input
 constexpr std::uintmax_t max_file_bytes = 64u << 20;
 
@@ -55,11 +57,7 @@ std::string describe(const json& j) {
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
     case json::value_t::number_float: return format_number(j.get<double>());
-    case json::value_t::string: {
-        std::string s = j.dump();
-        if (s.size() > 48) s = s.substr(0, 44) + "...\"";
-        return s;
-    }
+    case json::value_t::string: return quote_value(j.get<std::string>());
     case json::value_t::array: return "an array";
     case json::value_t::object: return "an object";
     default: return "an unsupported value";
@@ -110,8 +108,12 @@ class Context {
     std::vector<std::string> warnings_;
 };
 
+// Keys come from the file: one that is not a plain identifier is shown quoted and escaped, like any other value.
 std::string member_path(const std::string& parent, std::string_view key) {
-    return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+    const bool plain = !key.empty() && key.size() <= max_echoed_chars &&
+                       std::ranges::all_of(key, [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+    const std::string shown = plain ? std::string(key) : quote_value(key);
+    return parent.empty() ? shown : parent + "." + shown;
 }
 std::string index_path(const std::string& parent, size_t i) { return parent + "[" + std::to_string(i) + "]"; }
 
@@ -252,7 +254,7 @@ fs::path read_file_path(Object& obj, std::initializer_list<std::string_view> ext
     std::string s = read_string(obj.ctx(), *obj.get("file"), path);
     if (s.empty()) obj.ctx().error(path, "expected a file name, got an empty string");
     fs::path p(s);
-    if (!has_extension(p, exts)) obj.ctx().error(path, "expected " + std::string(what) + ", got \"" + s + "\"");
+    if (!has_extension(p, exts)) obj.ctx().error(path, "expected " + std::string(what) + ", got " + quote_value(s));
     // Relative to the scene file's folder, so a scene renders the same from any working directory.
     return (p.is_absolute() ? p : obj.ctx().base_dir() / p).lexically_normal();
 }
@@ -292,7 +294,7 @@ LightDesc read_light(Object& obj) {
         else if (type == "spot") l.type = LightType::spot;
         else
             obj.ctx().error(obj.path("type"),
-                            "unknown light type \"" + type + "\" (expected \"directional\" or \"spot\")");
+                            "unknown light type " + quote_value(type) + " (expected \"directional\" or \"spot\")");
     }
     if (l.type == LightType::spot) {
         obj.vec<3>("position", l.position);
@@ -319,7 +321,7 @@ MeshDesc read_mesh(Object& obj) {
         std::string shape = read_string(obj.ctx(), *obj.get("shape"), obj.path("shape"));
         if (shape == "plane") m.kind = ShapeKind::plane;
         else if (shape == "sphere") m.kind = ShapeKind::sphere;
-        else obj.ctx().error(obj.path("shape"), "unknown shape \"" + shape + "\" (expected \"plane\" or \"sphere\")");
+        else obj.ctx().error(obj.path("shape"), "unknown shape " + quote_value(shape) + " (expected \"plane\" or \"sphere\")");
     }
     if (m.kind == ShapeKind::plane) obj.vec<2>("size", m.plane_size, positive);
     else obj.not_applicable("size", "applies to planes only");
@@ -342,12 +344,15 @@ uint32_t read_mesh_index(Object& obj, size_t mesh_count) {
                      "an index into meshes");
 }
 
-// count and segments are bounded separately; their product (points, with the root) must also fit an index.
-void check_point_total(Object& obj, uint32_t count, uint32_t segments) {
+// count and segments are bounded separately; their product (points, with the root) is bounded too, before
+// anything is generated: 10,000,000 blades of 400 segments are within each field's limit but need ~100 GB.
+uint64_t check_point_total(Object& obj, uint32_t count, uint32_t segments) {
     uint64_t points = uint64_t(count) * (uint64_t(segments) + 1);
-    if (points > max_points)
-        obj.ctx().error(obj.path("count"), "count x (segments + 1) = " + std::to_string(points) +
-                                               " points, more than the limit of " + std::to_string(max_points));
+    if (points > max_generated_points)
+        obj.ctx().error(obj.path("count"), "count x (segments + 1) = " + std::to_string(count) + " x " +
+                                               std::to_string(uint64_t(segments) + 1) + " = " + std::to_string(points) +
+                                               " points exceeds the limit of " + std::to_string(max_generated_points));
+    return points;
 }
 
 void read_material(Object& obj, HairDesc& h) {
@@ -360,8 +365,10 @@ void read_material(Object& obj, HairDesc& h) {
     obj.number("transparency", h.transparency, unit_interval);
 }
 
-HairDesc read_hair(Object& obj, size_t mesh_count) {
+// `generated_points` accumulates the points of the scene's generator entries, bounded like one entry's.
+HairDesc read_hair(Object& obj, size_t mesh_count, uint64_t& generated_points) {
     HairDesc h;
+    uint64_t points = 0;
     bool has_file = obj.has("file"), has_gen = obj.has("generator");
     if (has_file && has_gen) obj.ctx().error(obj.path(), "has both \"file\" and \"generator\" (expected one of them)");
     if (!has_file && !has_gen) obj.ctx().error(obj.path(), "expected a \"file\" or a \"generator\" key");
@@ -377,7 +384,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         else if (gen == "grass") h.kind = HairSourceKind::grass;
         else
             obj.ctx().error(obj.path("generator"),
-                            "unknown generator \"" + gen + "\" (expected \"scalp\", \"fur\" or \"grass\")");
+                            "unknown generator " + quote_value(gen) + " (expected \"scalp\", \"fur\" or \"grass\")");
         obj.integer("seed", h.seed, 0, std::numeric_limits<uint32_t>::max());
         obj.not_applicable("scale", "applies to hair files only (generators work in world space)");
         obj.not_applicable("translate", "applies to hair files only (generators work in world space)");
@@ -402,7 +409,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         }
         obj.number("coverage_deg", s.coverage_deg, Range{0.0, 180.0, true, false});
         if (obj.has("mesh")) s.mesh = read_mesh_index(obj, mesh_count);
-        check_point_total(obj, s.count, s.segments);
+        points = check_point_total(obj, s.count, s.segments);
         break;
     }
     case HairSourceKind::fur: {
@@ -414,7 +421,7 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         obj.integer("segments", f.segments, 1, max_segments);
         obj.number("length", f.length, positive);
         obj.number("bend", f.bend, unit_interval);
-        check_point_total(obj, f.count, f.segments);
+        points = check_point_total(obj, f.count, f.segments);
         break;
     }
     case HairSourceKind::grass: {
@@ -426,10 +433,15 @@ HairDesc read_hair(Object& obj, size_t mesh_count) {
         obj.number("height", g.height, positive);
         obj.number("height_jitter", g.height_jitter, unit_interval);
         obj.number("bend", g.bend, unit_interval);
-        check_point_total(obj, g.count, g.segments);
+        points = check_point_total(obj, g.count, g.segments);
         break;
     }
     }
+    generated_points += points;
+    if (generated_points > max_generated_points)
+        obj.ctx().error(obj.path(), "the generator entries up to this one need " + std::to_string(generated_points) +
+                                        " points together, more than the limit of " +
+                                        std::to_string(max_generated_points));
     read_material(obj, h);
     return h;
 }
@@ -451,7 +463,9 @@ Scene read_scene(Object& root) {
     // Meshes before hair: hair entries refer to meshes by index (nlohmann's object iteration order is by key,
     // so the order of reading is set here, not by the file).
     for_each_entry(root, "meshes", [&](Object& o, size_t) { s.meshes.push_back(read_mesh(o)); });
-    for_each_entry(root, "hair", [&](Object& o, size_t) { s.hair.push_back(read_hair(o, s.meshes.size())); });
+    uint64_t generated_points = 0;
+    for_each_entry(root, "hair",
+                   [&](Object& o, size_t) { s.hair.push_back(read_hair(o, s.meshes.size(), generated_points)); });
     return s;
 }
 
@@ -486,7 +500,7 @@ class DomWithPosition : public nlohmann::detail::json_sax_dom_parser<json> {
             // Point at the number's first character rather than its last.
             if (token.size() < position) position_ = position - token.size() + 1;
             field_path_ = value_path(true);
-            message_ = "expected a finite number, got " + token;
+            message_ = "expected a finite number, got " + escaped(token, max_echoed_chars);
             return false;
         }
         std::string what = ex.what();
@@ -496,7 +510,7 @@ class DomWithPosition : public nlohmann::detail::json_sax_dom_parser<json> {
         if (what.starts_with("parse error")) {
             if (auto p = what.find(": "); p != std::string::npos) what.erase(0, p + 2);
         }
-        message_ = "malformed JSON: " + what;
+        message_ = "malformed JSON: " + one_line(what);
         return false;
     }
 
@@ -566,7 +580,7 @@ LineColumn line_column(const std::string& text, size_t position) {
 std::string message_name(const fs::path& p) {
     std::string name = p.filename().string();
     if (name.empty()) name = p.string();
-    return name.empty() ? "scene" : name;
+    return name.empty() ? "scene" : escaped(name);
 }
 
 }  // namespace
@@ -580,7 +594,7 @@ Result<SceneParse> parse_scene_json(const std::string& text, const std::filesyst
     try {
         ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
     } catch (const json::exception& e) {  // not expected with exceptions off in the handler; kept as a guard
-        return fail(name + ": malformed JSON: " + e.what());
+        return fail(name + ": malformed JSON: " + one_line(e.what()));
     }
     if (!ok || sax.failed()) {
         std::string where;
@@ -618,18 +632,10 @@ Result<SceneParse> parse_scene_json(const std::string& text, const std::filesyst
 }
 
 Result<SceneParse> load_scene_file(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) return fail(path.string() + ": cannot open: " + std::strerror(EISDIR));
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(path.string() + ": cannot open: " + std::strerror(errno ? errno : ENOENT));
-    auto size = fs::file_size(path, ec);
-    if (!ec && size > max_file_bytes)
-        return fail(path.string() + ": too large for a scene file (" + std::to_string(size) + " bytes)");
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) return fail(path.string() + ": cannot read: " + std::strerror(errno ? errno : EIO));
-    return parse_scene_json(buf.str(), path);
+    // Regular files only (a FIFO would block, /dev/zero never end), and at most max_file_bytes.
+    auto bytes = read_regular_file(path, max_file_bytes);
+    if (!bytes) return fail(escaped(path.string()) + ": " + bytes.error().message);
+    return parse_scene_json(std::string(bytes->begin(), bytes->end()), path);
 }
 
 Scene default_scene() {

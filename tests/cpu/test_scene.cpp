@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace ff {
@@ -360,6 +361,48 @@ TEST(Scene, DeepNestingIsRejected) {
     EXPECT_NE(msg.find("nested deeper"), std::string::npos) << msg;
 }
 
+// A generator's count and segments within their own limits, but billions of points: the parser names the entry.
+TEST(Scene, GeneratorPointTotalIsBounded) {
+    std::string msg = error_of(R"({"hair": [{"generator": "grass", "count": 10000000, "segments": 400}]})");
+    EXPECT_EQ(msg, "scene.json: hair[0].count: count x (segments + 1) = 10000000 x 401 = 4010000000 points exceeds the "
+                   "limit of " + std::to_string(max_generated_points)) << msg;
+    // Each entry within the limit, together over it.
+    const std::string half = R"({"generator": "grass", "count": 4000000, "segments": 4})";  // 20M points
+    msg = error_of(R"({"hair": [)" + half + ", " + half + "]}");
+    EXPECT_NE(msg.find("scene.json: hair[1]: the generator entries up to this one need 40000000 points"),
+              std::string::npos) << msg;
+    EXPECT_EQ(error_of(R"({"hair": [)" + half + "]}"), "(parsed without error)");
+}
+
+// Values from the file are echoed quoted, escaped and shortened: an error stays one readable line.
+TEST(Scene, EchoedValuesAreEscapedAndShort) {
+    std::string msg = error_of(R"({"lights": [{"type": "spot\n\u001b[2J"}]})");
+    EXPECT_NE(msg.find(R"(unknown light type "spot\n\x1b[2J")"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\x1b'), std::string::npos) << msg;
+
+    msg = error_of(R"({"hair": [{"generator": ")" + std::string(10000, 'g') + R"("}]})");
+    EXPECT_NE(msg.find("hair[0].generator"), std::string::npos) << msg;
+    EXPECT_LT(msg.size(), 200u) << msg;
+    EXPECT_NE(msg.find("...\""), std::string::npos) << msg;
+
+    msg = error_of(R"({"camera": {"fov_y": )" + std::string(400, '9') + "}}");
+    EXPECT_NE(msg.find("camera.fov_y"), std::string::npos) << msg;
+    EXPECT_LT(msg.size(), 200u) << msg;
+
+    // A key is part of the field path: shown quoted and escaped when it is not a plain name.
+    std::string text = R"({"camera": {"bad\nkey": 1}})";
+    auto r = parse_scene_json(text, "s.json");
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_EQ(r->warnings.size(), 1u);
+    EXPECT_NE(r->warnings[0].find(R"(camera."bad\nkey")"), std::string::npos) << r->warnings[0];
+    EXPECT_EQ(r->warnings[0].find('\n'), std::string::npos) << r->warnings[0];
+
+    // A syntax error quoting a huge token stays short too.
+    msg = error_of("{\"x\": \"" + std::string(5000, 'y'));
+    EXPECT_LT(msg.size(), 300u) << msg;
+}
+
 TEST(Scene, MissingFileCannotOpen) {
     TempDir dir;
     fs::path p = dir.path() / "nope.json";
@@ -369,7 +412,21 @@ TEST(Scene, MissingFileCannotOpen) {
 
     auto d = load_scene_file(dir.path());
     ASSERT_FALSE(d);
-    EXPECT_EQ(d.error().message, dir.path().string() + ": cannot open: " + std::strerror(EISDIR));
+    EXPECT_EQ(d.error().message, dir.path().string() + ": cannot open: a directory, not a regular file");
+}
+
+// Only regular files are read: /dev/zero would never end, a FIFO would block forever.
+TEST(Scene, SpecialFilesAreRefusedByKind) {
+    auto z = load_scene_file("/dev/zero");
+    ASSERT_FALSE(z);
+    EXPECT_EQ(z.error().message, "/dev/zero: cannot open: a character device, not a regular file");
+
+    TempDir dir;
+    fs::path fifo = dir.path() / "scene.json";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    auto f = load_scene_file(fifo);
+    ASSERT_FALSE(f);
+    EXPECT_EQ(f.error().message, fifo.string() + ": cannot open: a FIFO, not a regular file");
 }
 
 TEST(Scene, UnreadableFileCannotOpen) {
