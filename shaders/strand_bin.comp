@@ -6,8 +6,8 @@
 // strand_scan.comp has turned the counts into offsets, FF_BIN_WRITE stores (depth key, segment) at the
 // tile's next slot, for the tiles of the band's rows only (strand_sort.comp then sorts each tile). Both walks make the same decisions (the same
 // code on the same inputs), so a tile's range is filled exactly.
-// The key orders the tile's entries front to back: the distance along the view ray to the point of
-// the segment nearest the tile's centre (for unsorted blending, the reverse submission order).
+// The key orders the tile's entries front to back: the view depth of the point of the segment nearest
+// the tile's centre (for unsorted blending, the reverse submission order).
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 #include "frame.glsl"
@@ -57,7 +57,10 @@ void bin_segment(uint s, inout uint dropped) {
                 atomicAdd(cursor[tile], 1u);
                 continue;
             }
-            float key = length(e0 + segment_param(r, centre) * dP);
+            // View depth, not distance: two points on one pixel's ray order alike by either, but over
+            // a tile the distance varies with the position across the image (by 1.6% of the lateral
+            // offset per pixel at 1000 units), the view depth only with the strand's own slope.
+            float key = dot(e0 + segment_param(r, centre) * dP, cam.forward.xyz);
             uint k = pc.method == FF_HAIR_UNSORTED ? pc.segment_count - s : floatBitsToUint(key);
             uint slot = atomicAdd(cursor[tile], 1u) - pc.base;
             if (slot < pc.capacity)

@@ -10,7 +10,9 @@
 //  2. visibility (one invocation per pixel): the pixel's fragments in entry order,
 //     - mask (the A-buffer): a fragment adds its intensity with weight A x (its samples not covered
 //       yet / its samples) and covers them: exact areas stay the weights, masks only decide what hides
-//       what. A pixel whose mask is full is done. Translucent fragments (opacity < 1) cover no samples:
+//       what. A pixel whose mask is full is done. Translucent fragments (opacity < 1), and fragments whose
+//       footprint holds no sample (thinner than 1/8 px there, or a sliver; they are tested at the
+//       sample nearest their centre line), cover no samples:
 //       they attenuate what is behind them as Eq. 13.5 does.
 //     - independent: Eq. 13.5 front to back, C += T A I, T *= 1 - A; done once T < FF_TILE_DONE_T.
 //       With a per-pixel limit K, fragments after the first K are merged into one layer behind them.
@@ -186,6 +188,7 @@ void main() {
                     float opacity = mix(o0, o1, tt);
                     float a = A * opacity;
                     uvec2 mask = uvec2(0u);
+                    bool thin = false;
                     if (mask_vis) {
                         Footprint f = r.f;
                         mask = quad_mask(f.q0 - pxl, f.q1 - pxl, f.q2 - pxl, f.q3 - pxl);
@@ -195,9 +198,13 @@ void main() {
                             // Thinner than the sample spacing: the sample nearest the centre line.
                             float along = clamp(dot(pxl + 0.5 - r.s0.xy, r.a), 0.0, r.slen);
                             mask = nearest_sample(clamp(r.s0.xy + along * r.a - pxl, vec2(0.0), vec2(0.999)));
+                            thin = true;
                         }
                     }
-                    sh_depth[first + slot] = opacity < 1.0 ? -depth : depth;  // the sign marks translucency
+                    // The sign marks fragments that cover no samples of their own (translucent, or
+                    // thinner than the samples: a sliver of a neighbouring segment must not take a
+                    // sample from the fragment that really covers it).
+                    sh_depth[first + slot] = opacity < 1.0 || thin ? -depth : depth;
                     sh_frag[first + slot] = uvec4(packHalf2x16(I.rg), packHalf2x16(vec2(I.b, a)), mask);
                     sh_at[e * (GROUP / 2u) + (p >> 1u)] |= (first + slot + 1u) << (16u * (p & 1u));
                 }
@@ -212,7 +219,7 @@ void main() {
             if (fi == 0u) continue;
             fi -= 1u;
             float depth = sh_depth[fi];
-            bool translucent = depth < 0.0;
+            bool translucent = depth < 0.0;  // or thinner than the samples
             depth = abs(depth);
             uvec4 fr = sh_frag[fi];
             vec4 E = vec4(unpackHalf2x16(fr.x), unpackHalf2x16(fr.y));
