@@ -159,6 +159,7 @@ void main() {
             SegmentRaster r;
             segment_raster(entries[start + b + e].y, r);
             uint k = 0u;
+            const Footprint f = r.f;
             vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
             float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
             for (int y = lo.y; y <= hi.y; ++y) {
@@ -174,7 +175,7 @@ void main() {
                         float along = dot(rel, r.a);
                         A = abs(dot(rel, vec2(-r.a.y, r.a.x))) <= 0.5 && along >= 0.0 && along < r.slen ? 1.0 : 0.0;
                     } else {
-                        A = footprint_coverage(r.f, pxl);
+                        A = footprint_coverage(f, pxl);
                     }
                     if (!(A > 0.0)) continue;
                     uint p = uint(y * FF_STRAND_TILE + x);
@@ -190,7 +191,6 @@ void main() {
                     uvec2 mask = uvec2(0u);
                     bool thin = false;
                     if (mask_vis) {
-                        Footprint f = r.f;
                         mask = quad_mask(f.q0 - pxl, f.q1 - pxl, f.q2 - pxl, f.q3 - pxl);
                         if (f.cap0) mask |= pentagon_mask(f.q3 - pxl, f.c00 - pxl, f.c01 - pxl, f.c02 - pxl, f.q0 - pxl);
                         if (f.cap1) mask |= pentagon_mask(f.q1 - pxl, f.c10 - pxl, f.c11 - pxl, f.c12 - pxl, f.q2 - pxl);
