@@ -1,19 +1,19 @@
 #version 460
 // Tile resolve (tiled visibility, README "Strand visibility"): one workgroup of FF_STRAND_TILE^2
 // invocations per tile. The tile's entries (strand_bin.comp), sorted front to back by their key
-// (strand_sort.comp), are taken in batches of up to FF_TILE_BATCH entries in that order, each batch in two steps:
+// (strand_sort.comp), are taken in that order in batches of up to FF_TILE_BATCH, each in two steps:
 //  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each walks its own footprint's
 //     pixels of the tile): exact coverage A (coverage.glsl), the depth test against the hairless
 //     surface, the 8 x 8 sample mask (coverage_mask.glsl), the interpolated intensity; stored in
 //     workgroup memory (a batch ends early where FF_TILE_FRAGMENTS would overflow: the rest is the
-//     next batch's), with, per pixel, a bit for each entry that left a fragment there;
+//     next batch's), with, per entry and pixel, the index of the fragment it left there;
 //  2. visibility (one invocation per pixel): the pixel's fragments in entry order,
 //     - mask (the A-buffer): a fragment adds its intensity with weight A x (its samples not covered
-//       yet / its samples) and covers them: exact areas stay the weights, masks only decide what hides
-//       what. A pixel whose mask is full is done. Translucent fragments (opacity < 1), and fragments whose
-//       footprint holds no sample (thinner than 1/8 px there, or a sliver; they are tested at the
-//       sample nearest their centre line), cover no samples:
-//       they attenuate what is behind them as Eq. 13.5 does.
+//       yet / its samples) and covers them: exact areas stay the weights, masks only decide what
+//       hides what. A pixel whose mask is full is done. Translucent fragments (opacity < 1), and
+//       fragments whose footprint holds no sample (thinner than 1/8 px there, or a sliver; they are
+//       tested at the sample nearest their centre line), cover no samples: they attenuate what is
+//       behind them as Eq. 13.5 does.
 //     - independent: Eq. 13.5 front to back, C += T A I, T *= 1 - A; done once T < FF_TILE_DONE_T.
 //       With a per-pixel limit K, fragments after the first K are merged into one layer behind them.
 //     zbuffer keeps the nearest fragment, wboit accumulates McGuire & Bavoil's weighted average (order
