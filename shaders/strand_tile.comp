@@ -60,8 +60,6 @@ shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, t
 shared uint sh_stop;                         // the batch's length
 shared uint sh_done[2];                      // bit p: nothing behind what pixel p has matters any more
 
-// Lexicographic (key, segment) order: ties are broken by segment, so the order is deterministic.
-bool after(uvec2 a, uvec2 b) { return a.x > b.x || (a.x == b.x && a.y > b.y); }
 
 // The pixels of the tile that a footprint may touch: within its bounds, and with the pixel's centre
 // within reach + 0.75 (over half a pixel's diagonal) of the centre line.
@@ -123,8 +121,7 @@ void main() {
         uint e = tid;
         bool was_done = done;
         uvec2 done_bits = uvec2(sh_done[0], sh_done[1]);
-        // (The footprint is built again after the barriers below: on lavapipe a large value kept live
-        // across a barrier is spilled and reloaded on every use, which made this pass twice as slow.)
+        // (The footprint is built again after the barriers below rather than kept live across them.)
         bool have;
         ivec2 lo = ivec2(0), hi = ivec2(-1);
         uint touch = 0u;

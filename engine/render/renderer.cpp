@@ -288,27 +288,24 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         tile_bands = std::move(planned);
         const uint32_t vis = settings_.visibility == Visibility::mask ? FF_VIS_MASK : FF_VIS_INDEPENDENT;
         const uint32_t k = settings_.method == Method::blend ? settings_.max_per_pixel : 0xffffffffu;
+        const uint32_t method = hair_method();
         for (const TileBand& band : tile_bands) {
             steps.push_back({"strands.bin", [&, band](VkCommandBuffer cmd) {
                                  timer_.begin(cmd, "strands.bin");
-                                 tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity, surface_color_,
-                                                     surface_depth_, out_color_, out_depth_, band, hair_method(), vis,
-                                                     k, true, false, false);
+                                 tiles_->record_bin(cmd, frame_, *gpu_, hair_list, band, method);
                                  timer_.end(cmd);
                              }});
-            if (settings_.method == Method::blend || settings_.method == Method::unsorted)
+            if (TilePass::needs_sort(method))
                 steps.push_back({"strands.sort", [&, band](VkCommandBuffer cmd) {
                                      timer_.begin(cmd, "strands.sort");
-                                     tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity,
-                                                         surface_color_, surface_depth_, out_color_, out_depth_, band,
-                                                         hair_method(), vis, k, false, false, true);
+                                     tiles_->record_sort(cmd, hair_list, band, method);
                                      timer_.end(cmd);
                                  }});
             steps.push_back({"strands.tile", [&, band](VkCommandBuffer cmd) {
                                  timer_.begin(cmd, "strands.tile");
-                                 tiles_->record_band(cmd, frame_, *gpu_, hair_list, strands_.intensity, surface_color_,
-                                                     surface_depth_, out_color_, out_depth_, band, hair_method(), vis,
-                                                     k, false, true, false);
+                                 tiles_->record_resolve(cmd, frame_, *gpu_, hair_list, strands_.intensity,
+                                                        surface_color_, surface_depth_, out_color_, out_depth_, band,
+                                                        method, vis, k);
                                  timer_.end(cmd);
                              }});
         }

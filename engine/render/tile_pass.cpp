@@ -118,32 +118,39 @@ Result<std::vector<TileBand>> TilePass::plan(vk::Context& ctx) {
     return bands;
 }
 
-void TilePass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
-                           const vk::Buffer& intensity, const vk::Buffer& surface_color,
-                           const vk::Buffer& surface_depth, const vk::Buffer& out_color, const vk::Buffer& out_depth,
-                           const TileBand& band, uint32_t method, uint32_t visibility, uint32_t max_per_pixel,
-                           bool bin_only, bool resolve_only, bool sort_only) {
+gpu::GpuTilePush TilePass::band_push(const DrawList* list, const TileBand& band, uint32_t method) const {
     gpu::GpuTilePush push = push_for(list, method);
     push.row0 = band.row0;
     push.row1 = band.row1;
     push.base = band.base;
+    push.mode = FF_BIN_WRITE;
+    return push;
+}
+
+void TilePass::record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                          const TileBand& band, uint32_t method) {
+    if (!list || list->capacity_segments == 0) return;
+    bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&cursor}, {&entries}, {&stats}});
+    bin_.push(cmd, band_push(list, band, method));
+    vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
+    vk::barrier(cmd);
+}
+
+void TilePass::record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method) {
+    sort_.bind(cmd, {{&counts}, {&offsets}, {&entries}});
+    sort_.push(cmd, band_push(list, band, method));
+    vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
+    vk::barrier(cmd);
+}
+
+void TilePass::record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
+                              const DrawList* list, const vk::Buffer& intensity, const vk::Buffer& surface_color,
+                              const vk::Buffer& surface_depth, const vk::Buffer& out_color,
+                              const vk::Buffer& out_depth, const TileBand& band, uint32_t method,
+                              uint32_t visibility, uint32_t max_per_pixel) {
+    gpu::GpuTilePush push = band_push(list, band, method);
     push.visibility = visibility;
     push.max_per_pixel = max_per_pixel;
-    push.mode = FF_BIN_WRITE;
-    if (!resolve_only && !sort_only && list && list->capacity_segments > 0) {
-        bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&cursor}, {&entries}, {&stats}});
-        bin_.push(cmd, push);
-        vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
-        vk::barrier(cmd);
-    }
-    if (sort_only || (!resolve_only && !bin_only && list && list->capacity_segments > 0 &&
-                      (method == FF_HAIR_BLEND || method == FF_HAIR_UNSORTED))) {
-        sort_.bind(cmd, {{&counts}, {&offsets}, {&entries}});
-        sort_.push(cmd, push);
-        vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
-        vk::barrier(cmd);
-    }
-    if (bin_only || sort_only) return;
     // Without hair the segments, colours and intensities are never read; any buffer binds.
     const vk::Buffer& seg = list ? list->segments : scene.points;
     tile_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&seg}, {&intensity}, {&surface_color},

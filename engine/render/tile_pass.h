@@ -30,12 +30,16 @@ public:
                       uint32_t method);
     // After record_count's submission: bands whose entries fit, growing the entry buffer as needed.
     Result<std::vector<TileBand>> plan(vk::Context& ctx);
-    // Bins the band's rows and resolves its tiles into out_color / out_depth.
-    void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
-                     const vk::Buffer& intensity, const vk::Buffer& surface_color, const vk::Buffer& surface_depth,
-                     const vk::Buffer& out_color, const vk::Buffer& out_depth, const TileBand& band, uint32_t method,
-                     uint32_t visibility, uint32_t max_per_pixel, bool bin_only, bool resolve_only,
-                     bool sort_only);
+    // Per band: bins the band's rows (a no-op without hair), sorts each of its tiles front to back
+    // (for the methods that need_sort), and resolves its tiles into out_color / out_depth.
+    void record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                    const TileBand& band, uint32_t method);
+    static bool needs_sort(uint32_t method) { return method == FF_HAIR_BLEND || method == FF_HAIR_UNSORTED; }
+    void record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method);
+    void record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
+                        const vk::Buffer& intensity, const vk::Buffer& surface_color, const vk::Buffer& surface_depth,
+                        const vk::Buffer& out_color, const vk::Buffer& out_depth, const TileBand& band,
+                        uint32_t method, uint32_t visibility, uint32_t max_per_pixel);
 
     const uint32_t* counters() const { return static_cast<const uint32_t*>(stats.mapped); }  // FF_STAT_*
     uint64_t bytes() const;  // device memory of the tiled visibility now
@@ -46,6 +50,7 @@ public:
 
 private:
     gpu::GpuTilePush push_for(const DrawList* list, uint32_t method) const;
+    gpu::GpuTilePush band_push(const DrawList* list, const TileBand& band, uint32_t method) const;
     vk::Pipeline bin_, scan_, tile_, sort_;
 };
 

@@ -34,23 +34,8 @@ float polygon_orientation(vec2 a, vec2 b, vec2 c, vec2 d) {
     return ac.x * bd.y - ac.y * bd.x >= 0.0 ? 1.0 : -1.0;  // twice the signed area of a quadrilateral
 }
 
-// Mask of the convex quadrilateral q0 q1 q2 q3 (relative to the pixel's lower corner).
-uvec2 quad_mask(vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
-    float o = polygon_orientation(q0, q1, q2, q3);
-    uvec2 m = uvec2(0u);
-    for (uint j = 0u; j < 8u; ++j) {
-        float y = (float(j) + 0.5) * 0.125, xl = -1e30, xr = 1e30;
-        edge_span(q0, q1, o, y, xl, xr);
-        edge_span(q1, q2, o, y, xl, xr);
-        edge_span(q2, q3, o, y, xl, xr);
-        edge_span(q3, q0, o, y, xl, xr);
-        uint bits = span_bits(xl, xr) << (8u * (j & 3u));
-        if (j < 4u) m.x |= bits; else m.y |= bits;
-    }
-    return m;
-}
-
-// Mask of the convex pentagon p0 .. p4 (a round end's cap, coverage.glsl).
+// Mask of the convex pentagon p0 .. p4 (a round end's cap, coverage.glsl; a quadrilateral repeats a
+// vertex: a zero-length edge constrains nothing).
 uvec2 pentagon_mask(vec2 p0, vec2 p1, vec2 p2, vec2 p3, vec2 p4) {
     float o = polygon_orientation(p0, p1, p3, p4);
     uvec2 m = uvec2(0u);
@@ -66,6 +51,9 @@ uvec2 pentagon_mask(vec2 p0, vec2 p1, vec2 p2, vec2 p3, vec2 p4) {
     }
     return m;
 }
+
+// Mask of the convex quadrilateral q0 q1 q2 q3 (relative to the pixel's lower corner).
+uvec2 quad_mask(vec2 q0, vec2 q1, vec2 q2, vec2 q3) { return pentagon_mask(q0, q1, q2, q3, q3); }
 
 // The one sample nearest point p of the pixel (p relative to its lower corner, clamped into it): the
 // mask of a fragment too thin to contain a sample, so that it still occludes something and its
