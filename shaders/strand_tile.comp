@@ -29,7 +29,7 @@
 #include "coverage.glsl"
 #include "coverage_mask.glsl"
 
-layout(local_size_x = FF_STRAND_TILE, local_size_y = FF_STRAND_TILE) in;
+layout(local_size_x = FF_STRAND_TILE * FF_STRAND_TILE) in;
 layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
@@ -77,11 +77,11 @@ bool pixel_done(uvec2 bits, int x, int y) {
 
 void main() {
     GpuCamera cam = frame.camera;
-    uint tid = gl_LocalInvocationIndex;
+    uint tid = gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID;
     uvec2 tile = uvec2(gl_WorkGroupID.x, gl_WorkGroupID.y + pc.row0);
     uint t = tile.y * pc.tiles_x + tile.x;
     ivec2 origin = ivec2(tile * FF_STRAND_TILE);
-    uvec2 px = tile * FF_STRAND_TILE + gl_LocalInvocationID.xy;
+    uvec2 px = tile * FF_STRAND_TILE + uvec2(tid % FF_STRAND_TILE, tid / FF_STRAND_TILE);
     bool inside = px.x < cam.size.x && px.y < cam.size.y;
     uint pix = px.y * cam.size.x + px.x;
     const float INF = uintBitsToFloat(0x7f800000u);

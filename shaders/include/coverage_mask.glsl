@@ -24,9 +24,12 @@ void edge_span(vec2 p, vec2 q, float o, float y, inout float xl, inout float xr)
 
 // Row byte: the samples of a row whose x lies in [xl, xr].
 uint span_bits(float xl, float xr) {
-    int l = int(clamp(ceil(xl * 8.0 - 0.5), 0.0, 8.0));
-    int h = int(clamp(floor(xr * 8.0 - 0.5), -1.0, 7.0));
-    return l <= h ? (0xffu >> uint(7 - h)) & (0xffu << uint(l)) : 0u;
+    // The clamped, integral sample indices are converted by adding 2^23 and reading the low mantissa bits:
+    // lavapipe converts float to int one lane at a time, a float add is one vector instruction.
+    const float MAGIC = 8388608.0;  // 2^23: the ulp is 1
+    uint l = floatBitsToUint(clamp(ceil(xl * 8.0 - 0.5), 0.0, 8.0) + MAGIC) & 0xfu;        // first sample: 0..8
+    uint h1 = floatBitsToUint(clamp(floor(xr * 8.0 - 0.5), -1.0, 7.0) + (MAGIC + 1.0)) & 0xfu;  // last + 1: 0..8
+    return l < h1 ? (0xffu >> (8u - h1)) & (0xffu << l) : 0u;
 }
 
 float polygon_orientation(vec2 a, vec2 b, vec2 c, vec2 d) {
