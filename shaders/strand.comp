@@ -42,8 +42,9 @@ void draw_segment(uint s) {
     Footprint f = r.f;
     vec2 lo, hi;
     footprint_bounds(f, lo, hi);
-    int x0 = max(int(floor(lo.x)), 0), x1 = min(int(floor(hi.x)), int(cam.size.x) - 1);
-    int y0 = max(int(floor(lo.y)), int(pc.band_y0)), y1 = min(int(floor(hi.y)), int(pc.band_y1) - 1);
+    ivec2 plo = floor_int(lo), phi = floor_int(hi);
+    int x0 = max(plo.x, 0), x1 = min(phi.x, int(cam.size.x) - 1);
+    int y0 = max(plo.y, int(pc.band_y0)), y1 = min(phi.y, int(pc.band_y1) - 1);
     if (x0 > x1 || y0 > y1) return;
     uint i0 = r.i0, i1 = r.i1;
     vec4 P0 = r.P0, P1 = r.P1;

@@ -39,8 +39,9 @@ void bin_segment(uint s, inout uint dropped) {
     vec2 lo, hi;
     footprint_bounds(r.f, lo, hi);
     const float T = float(FF_STRAND_TILE);
-    int tx0 = max(int(floor(lo.x / T)), 0), tx1 = min(int(floor(hi.x / T)), int(pc.tiles_x) - 1);
-    int ty0 = max(int(floor(lo.y / T)), 0), ty1 = min(int(floor(hi.y / T)), int(pc.tiles_y) - 1);
+    ivec2 tlo = floor_int(lo / T), thi = floor_int(hi / T);
+    int tx0 = max(tlo.x, 0), tx1 = min(thi.x, int(pc.tiles_x) - 1);
+    int ty0 = max(tlo.y, 0), ty1 = min(thi.y, int(pc.tiles_y) - 1);
     if (pc.mode == FF_BIN_WRITE) {
         ty0 = max(ty0, int(pc.row0));
         ty1 = min(ty1, int(pc.row1) - 1);

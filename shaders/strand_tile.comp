@@ -52,9 +52,12 @@ const uint GROUP = FF_STRAND_TILE * FF_STRAND_TILE;
 // One batch's fragments: depth, packHalf2x16(I.rg), packHalf2x16(I.b, A x opacity), mask (two words).
 shared float sh_depth[FF_TILE_FRAGMENTS];
 shared uvec4 sh_frag[FF_TILE_FRAGMENTS];
-// Per entry and pixel: 1 + the index of the fragment the entry left there, 0 for none; 16 bits each,
-// two pixels per word, so that each entry's invocation writes only its own words (no atomics).
-shared uint sh_at[FF_TILE_BATCH * GROUP / 2];
+// Where a batch's fragments are: entry e's are stored from sh_first[e] on, one per bit of sh_pixels[e]
+// (the tile's pixels where it left one), in pixel order; sh_entries[p] holds a bit for each entry that
+// left one at pixel p (entry order is bit order), so that a pixel visits only its own fragments.
+shared uint sh_first[FF_TILE_BATCH];
+shared uvec2 sh_pixels[FF_TILE_BATCH];
+shared uint sh_entries[2 * GROUP];
 shared float sh_zs[GROUP];                   // the hairless depth of the tile's pixels
 shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, then live pixels
 shared uint sh_stop;                         // the batch's length
@@ -87,6 +90,8 @@ void main() {
     const float INF = uintBitsToFloat(0x7f800000u);
     float zs = inside ? surface_depth[pix] : 0.0;
     sh_zs[tid] = zs;
+    sh_entries[2u * tid] = 0u;
+    sh_entries[2u * tid + 1u] = 0u;
     if (tid < 2u) sh_done[tid] = 0u;
     barrier();
     if (!inside) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
@@ -131,11 +136,9 @@ void main() {
             if (have) {
             vec2 flo, fhi;
             footprint_bounds(r.f, flo, fhi);
-            lo = max(ivec2(floor(flo)) - origin, ivec2(0));
-            hi = min(ivec2(floor(fhi)) - origin, ivec2(FF_STRAND_TILE - 1));
-            for (int y = lo.y; y <= hi.y; ++y)
-                for (int x = lo.x; x <= hi.x; ++x)
-                    if (!pixel_done(done_bits, x, y) && may_touch(r, vec2(origin + ivec2(x, y)) + 0.5)) touch++;
+            lo = max(floor_int(flo) - origin, ivec2(0));
+            hi = min(floor_int(fhi) - origin, ivec2(FF_STRAND_TILE - 1));
+            touch = uint(max(hi.x - lo.x + 1, 0) * max(hi.y - lo.y + 1, 0));
             }
         }
         // Exclusive prefix of the counts over the batch (subgroups in order): where each entry's
@@ -150,12 +153,11 @@ void main() {
         if (have && first + touch > FF_TILE_FRAGMENTS) atomicMin(sh_stop, e);
         barrier();
         uint m = sh_stop;
-        if (e < FF_TILE_BATCH)
-            for (uint w = 0u; w < GROUP / 2u; ++w) sh_at[e * (GROUP / 2u) + w] = 0u;
+        uvec2 left = uvec2(0u);  // pixels where this entry left a fragment
+        uint k = 0u;
         if (have && e < m) {
             SegmentRaster r;
             segment_raster(entries[start + b + e].y, r);
-            uint k = 0u;
             const Footprint f = r.f;
             vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
             float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
@@ -163,7 +165,6 @@ void main() {
                 for (int x = lo.x; x <= hi.x; ++x) {
                     vec2 pxl = vec2(origin + ivec2(x, y));
                     if (pixel_done(done_bits, x, y) || !may_touch(r, pxl + 0.5)) continue;
-                    uint slot = k++;
                     float A;
                     if (pc.method == FF_HAIR_ZBUFFER) {
                         // Aliased z-buffer hair: covered, fully and opaquely, when the pixel's centre is
@@ -201,20 +202,32 @@ void main() {
                     // The sign marks fragments that cover no samples of their own (translucent, or
                     // thinner than the samples: a sliver of a neighbouring segment must not take a
                     // sample from the fragment that really covers it).
-                    sh_depth[first + slot] = opacity < 1.0 || thin ? -depth : depth;
-                    sh_frag[first + slot] = uvec4(packHalf2x16(I.rg), packHalf2x16(vec2(I.b, a)), mask);
-                    sh_at[e * (GROUP / 2u) + (p >> 1u)] |= (first + slot + 1u) << (16u * (p & 1u));
+                    // Pixels are visited in index order, so the k-th fragment is at the k-th bit of `left`.
+                    uint slot = first + k++;
+                    sh_depth[slot] = opacity < 1.0 || thin ? -depth : depth;
+                    sh_frag[slot] = uvec4(packHalf2x16(I.rg), packHalf2x16(vec2(I.b, a)), mask);
+                    if (p < 32u) left.x |= 1u << p; else left.y |= 1u << (p - 32u);
+                    atomicOr(sh_entries[2u * p + (e >> 5u)], 1u << (e & 31u));
                 }
             }
+        }
+        if (e < FF_TILE_BATCH) {
+            sh_first[e] = first;
+            sh_pixels[e] = left;
         }
         barrier();
 
         // 2. Visibility: this pixel's fragments, in entry order.
-        for (uint eo = 0u; eo < m; ++eo) {
-            if (done) break;
-            uint fi = (sh_at[eo * (GROUP / 2u) + (tid >> 1u)] >> (16u * (tid & 1u))) & 0xffffu;
-            if (fi == 0u) continue;
-            fi -= 1u;
+        uvec2 here = uvec2(sh_entries[2u * tid], sh_entries[2u * tid + 1u]);
+        sh_entries[2u * tid] = 0u;  // (only this invocation reads its pixel's words)
+        sh_entries[2u * tid + 1u] = 0u;
+        // The pixels before this one, whose fragments an entry stored before this pixel's.
+        uvec2 before = tid < 32u ? uvec2((1u << tid) - 1u, 0u) : uvec2(0xffffffffu, (1u << (tid - 32u)) - 1u);
+        while (!done && here != uvec2(0u)) {
+            uint eo = here.x != 0u ? uint(findLSB(here.x)) : 32u + uint(findLSB(here.y));
+            if (here.x != 0u) here.x &= here.x - 1u; else here.y &= here.y - 1u;
+            uvec2 px_e = sh_pixels[eo] & before;
+            uint fi = sh_first[eo] + uint(bitCount(px_e.x) + bitCount(px_e.y));
             float depth = sh_depth[fi];
             bool translucent = depth < 0.0;  // or thinner than the samples
             depth = abs(depth);

@@ -101,6 +101,13 @@ float footprint_coverage(Footprint f, vec2 pixel) {
     return min(area, 1.0);
 }
 
+// floor(v) as integers, for |v| <= 2^22 (v is clamped there): adding 1.5 x 2^23 leaves the integer in
+// the low mantissa bits. lavapipe converts float to int one lane at a time; this is two vector instructions.
+ivec2 floor_int(vec2 v) {
+    vec2 f = floor(clamp(v, vec2(-4194304.0), vec2(4194304.0)));
+    return floatBitsToInt(f + 12582912.0) - 0x4B400000;
+}
+
 // Bounding box of the footprint (pixel coordinates).
 void footprint_bounds(Footprint f, out vec2 lo, out vec2 hi) {
     lo = min(min(f.q0, f.q1), min(f.q2, f.q3));
