@@ -321,8 +321,10 @@ void main() {
     } else if (pc.method == FF_HAIR_WBOIT) {
         P = wb_w > 0.0 ? T * B + (1.0 - T) * vec4(wb_c / wb_w, 1.0) : B;
     } else if (mask_vis) {
-        // A pixel whose every sample is covered shows no surface: the hair's weights are normalized.
-        if (W > 1.0 || (covered == uvec2(0xffffffffu) && W > 0.0)) {
+        // The weights are exact areas: a pixel keeps the surface's share 1 - W even when every sample is
+        // covered (one strand over 94% of a pixel and all its samples is alpha 0.94). Only weights summing
+        // past 1 (overlaps the samples missed) are normalized.
+        if (W > 1.0) {
             C /= W;
             W = 1.0;
         }

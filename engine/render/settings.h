@@ -36,9 +36,10 @@ struct RenderSettings {
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
-    Visibility visibility = Visibility::lists;  // the fastest on lavapipe, measured (README "Strand visibility")
+    Visibility visibility = Visibility::mask;  // the fastest and the most accurate, measured (README "Strand visibility")
     uint32_t max_per_pixel = 32;     // lists: fragments sorted exactly per pixel (1..128), farther ones merged;
-                                     // independent: fragments blended exactly (front to back), the rest merged
+                                     // independent: fragments blended exactly (front to back), the rest merged;
+                                     // mask: no limit (a pixel stops when its samples are covered)
     uint64_t fragment_budget = 256ull << 20;  // bytes for the tile entries / fragment node pool (capped by the device)
     // Shadow biases, in shadow texels (README "Shadows"): meshes move the lookup point along the
     // normal and subtract a depth bias; strands subtract a depth bias only.

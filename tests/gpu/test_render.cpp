@@ -245,25 +245,39 @@ TEST_F(StrandOrderIndependence, ShuffledStrandsSameImage) {
 
     std::vector<size_t> order(strands.size());
     std::iota(order.begin(), order.end(), size_t(0));
-    FrameStats st;
-    FrameImage a = render(scene, build(order), fast_settings(), &st);
-    std::shuffle(order.begin(), order.end(), rng);
-    FrameImage b = render(scene, build(order), fast_settings());
-    std::reverse(order.begin(), order.end());
-    FrameImage c = render(scene, build(order), fast_settings());
-    ASSERT_FALSE(a.rgba.empty());
-    EXPECT_GT(st.max_list, 4u) << "the strands should overlap";
-    EXPECT_EQ(st.pixel_overflow, 0u);
-    EXPECT_GT(total_alpha(a), 500.0);
-    EXPECT_LE(max_abs_diff(a, b), 1e-4f);
-    EXPECT_LE(max_abs_diff(a, c), 1e-4f);
-    if (HasFailure()) std::printf("images in %s\n", dump_images("StrandOrderIndependence", b, &a).c_str());
+    std::vector<size_t> shuffled = order;
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    std::vector<size_t> reversed(shuffled.rbegin(), shuffled.rend());
+    for (Visibility v : {Visibility::mask, Visibility::independent, Visibility::lists}) {
+        SCOPED_TRACE(v == Visibility::mask ? "mask" : v == Visibility::independent ? "independent" : "lists");
+        RenderSettings rs = fast_settings();
+        rs.visibility = v;
+        FrameStats st;
+        FrameImage a = render(scene, build(order), rs, &st);
+        FrameImage b = render(scene, build(shuffled), rs);
+        FrameImage c = render(scene, build(reversed), rs);
+        ASSERT_FALSE(a.rgba.empty());
+        // The strands overlap: over twice as many fragments as covered pixels (all translucent: the masks hide
+        // nothing, and every fragment is resolved).
+        size_t covered = 0;
+        for (const auto& p : a.rgba) covered += p.a > 0.0f;
+        EXPECT_GT(st.fragments, 2 * covered) << "the strands should overlap";
+        if (v == Visibility::lists) EXPECT_GT(st.max_list, 4u) << "the strands should overlap";
+        EXPECT_EQ(st.pixel_overflow, 0u);
+        EXPECT_GT(total_alpha(a), 500.0);
+        EXPECT_LE(max_abs_diff(a, b), 1e-4f);
+        EXPECT_LE(max_abs_diff(a, c), 1e-4f);
+        if (HasFailure()) std::printf("images in %s\n", dump_images("StrandOrderIndependence", b, &a).c_str());
+    }
 }
 
 // Three half-pixel-wide strands at the same screen position and different depths (each scaled along the view
 // rays so that their footprints coincide): every pixel of the row has A = 1/2 from each, and Eq. 13.5
-// back to front over a transparent black background gives
-//   rgb = A I_near + (1 - A) A I_mid + (1 - A)^2 A I_far,  alpha = 1 - (1 - A)^3.
+// (independent coverage, front to back on the tiles or back to front in the lists) over a transparent black
+// background gives
+//   rgb = A I_near + (1 - A) A I_mid + (1 - A)^2 A I_far,  alpha = 1 - (1 - A)^3,
+// while with masks the near strand hides exactly the half of the pixel that the two behind it cover:
+//   rgb = A I_near, alpha = A.
 class StrandThreeLayers : public GpuTest {};
 
 GeoBuilder three_layers() {
@@ -281,14 +295,22 @@ GeoBuilder three_layers() {
 
 TEST_F(StrandThreeLayers, BlendsBackToFront) {
     GeoBuilder b = three_layers();
-    FrameImage img = render(matte_scene(square_camera(64, 64, 64.0f)), b.g, fast_settings());
-    ASSERT_FALSE(img.rgba.empty());
-    const glm::vec4 expected(0.5f, 0.25f, 0.125f, 0.875f);
-    for (int x = 4; x < 60; ++x) {
-        glm::vec4 p = px(img, x, 32);
-        for (int i = 0; i < 4; ++i) ASSERT_NEAR(p[i], expected[i], 1e-3f) << "pixel (" << x << ", 32) channel " << i;
-        EXPECT_EQ(px(img, x, 31).a, 0.0f);
-        EXPECT_EQ(px(img, x, 33).a, 0.0f);
+    for (Visibility v : {Visibility::independent, Visibility::lists, Visibility::mask}) {
+        SCOPED_TRACE(v == Visibility::mask ? "mask" : v == Visibility::independent ? "independent" : "lists");
+        RenderSettings rs = fast_settings();
+        rs.visibility = v;
+        FrameStats st;
+        FrameImage img = render(matte_scene(square_camera(64, 64, 64.0f)), b.g, rs, &st);
+        ASSERT_FALSE(img.rgba.empty());
+        const glm::vec4 expected = v == Visibility::mask ? glm::vec4(0.5f, 0.0f, 0.0f, 0.5f)
+                                                         : glm::vec4(0.5f, 0.25f, 0.125f, 0.875f);
+        for (int x = 4; x < 60; ++x) {
+            glm::vec4 p = px(img, x, 32);
+            for (int i = 0; i < 4; ++i) ASSERT_NEAR(p[i], expected[i], 1e-3f) << "pixel (" << x << ", 32) channel " << i;
+            EXPECT_EQ(px(img, x, 31).a, 0.0f);
+            EXPECT_EQ(px(img, x, 33).a, 0.0f);
+        }
+        if (v == Visibility::mask) EXPECT_GT(st.hidden, 2u * 56u) << "the two strands behind are hidden";
     }
 }
 
@@ -575,8 +597,9 @@ TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
     if (HasFailure()) std::printf("images in %s\n", dump_images("RenderSurfacePathsAgree", a, &c).c_str());
 }
 
-// 400 single-segment strands (no joints, so no two fragments share a depth and the kept set is unique) over a
-// 64x64 image: ~50k fragments against a 64 KiB pool (4096 fragments) and lists longer than 4.
+// The per-pixel lists: 400 single-segment strands (no joints, so no two fragments share a depth and the kept
+// set is unique) over a 64x64 image: ~50k fragments against a 64 KiB pool (4096 fragments) and lists longer
+// than 4.
 //  - Banding re-renders the same lists band by band: identical to a big pool with the same max_per_pixel (1e-5).
 //  - The tail merge keeps the exact transmittance and approximates only the colour of the merged layers: with
 //    Ka uniform in [0, 1] the mean absolute difference against exact sorting (max_per_pixel 128, the limit) is
@@ -596,6 +619,8 @@ TEST_F(StrandOverflow, BandsAndTailMerge) {
     }
     Scene s = matte_scene(square_camera(64, 64, 64.0f));
     RenderSettings tiny = fast_settings(), big4 = fast_settings(), exact = fast_settings();
+    // The node pool's bands and tail merge (the tiles' bands: Visibility_.BandsAndOverflowAreCounted).
+    for (RenderSettings* rs : {&tiny, &big4, &exact}) rs->visibility = Visibility::lists;
     tiny.fragment_budget = 64 << 10;
     tiny.max_per_pixel = 4;
     big4.max_per_pixel = 4;
@@ -631,7 +656,8 @@ TEST_F(StrandOverflow, BandsAndTailMerge) {
 }
 
 // Premultiplied "over" the background: empty pixels are the premultiplied background, opaque surfaces hide it,
-// a half-covered strand pixel is A I + (1 - A) bg, and the three layers let (1 - A)^3 of it through.
+// a half-covered strand pixel is A I + (1 - A) bg, and the three layers let (1 - A)^3 of it through (masks:
+// 1 - A, the two behind being hidden).
 class RenderCompositeOver : public GpuTest {};
 
 TEST_F(RenderCompositeOver, PremultipliedBackground) {
@@ -650,14 +676,20 @@ TEST_F(RenderCompositeOver, PremultipliedBackground) {
     for (auto& p : quad.positions) p += glm::vec3(20.0f, 20.0f, 0.0f);  // pixels 44-59, rows 4-19
     b.mesh(quad);
     s.ambient = glm::vec3(1.0f);
-    FrameImage img = render(s, b.g, fast_settings());
-    ASSERT_FALSE(img.rgba.empty());
-    EXPECT_LT(glm::length(px(img, 2, 60) - bg), 1e-6f);
-    EXPECT_LT(glm::length(px(img, 50, 10) - glm::vec4(0.5f, 0.5f, 0.5f, 1.0f)), 1e-5f);
-    const glm::vec4 layers(0.5f, 0.25f, 0.125f, 0.875f);
-    const glm::vec4 expected = layers + 0.125f * bg;
-    for (int x = 4; x < 40; ++x)
-        for (int i = 0; i < 4; ++i) EXPECT_NEAR(px(img, x, 32)[i], expected[i], 1e-3f) << "x " << x << " ch " << i;
+    for (Visibility v : {Visibility::independent, Visibility::mask}) {
+        SCOPED_TRACE(v == Visibility::mask ? "mask" : "independent");
+        RenderSettings rs = fast_settings();
+        rs.visibility = v;
+        FrameImage img = render(s, b.g, rs);
+        ASSERT_FALSE(img.rgba.empty());
+        EXPECT_LT(glm::length(px(img, 2, 60) - bg), 1e-6f);
+        EXPECT_LT(glm::length(px(img, 50, 10) - glm::vec4(0.5f, 0.5f, 0.5f, 1.0f)), 1e-5f);
+        // Independent: (1 - A)^3 of the background through the three layers; mask: 1 - A through the near one.
+        const glm::vec4 expected = v == Visibility::mask ? glm::vec4(0.5f, 0.0f, 0.0f, 0.5f) + 0.5f * bg
+                                                         : glm::vec4(0.5f, 0.25f, 0.125f, 0.875f) + 0.125f * bg;
+        for (int x = 4; x < 40; ++x)
+            for (int i = 0; i < 4; ++i) EXPECT_NEAR(px(img, x, 32)[i], expected[i], 1e-3f) << "x " << x << " ch " << i;
+    }
 }
 
 }  // namespace
