@@ -13,6 +13,7 @@ STYLE = {
     "blend": ("tab:blue", "o"), "k-buffer": ("tab:cyan", "s"), "unsorted": ("tab:orange", "v"),
     "zbuffer": ("tab:red", "x"), "wboit": ("tab:purple", "D"), "raytrace": ("tab:green", "^"),
     "blend-shadows": ("tab:gray", "P"), "blend-dom": ("tab:brown", "h"), "blend dom": ("tab:brown", "h"),
+    "blend-lists": ("tab:pink", "<"), "blend lists": ("tab:pink", "<"), "blend-independent": ("navy", ">"),
     "mitsuba": ("tab:olive", "*"), "reference": ("black", "*"),
 }
 
