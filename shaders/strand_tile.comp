@@ -62,6 +62,7 @@ shared float sh_zs[GROUP];                   // the hairless depth of the tile's
 shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, then live pixels
 shared uint sh_stop;                         // the batch's length
 shared uint sh_done[2];                      // bit p: nothing behind what pixel p has matters any more
+shared uint sh_behind[2];                    // bit p: a later entry reaches pixel p after it was done
 
 
 // The pixels of the tile that a footprint may touch: within its bounds, and with the pixel's centre
@@ -92,7 +93,10 @@ void main() {
     sh_zs[tid] = zs;
     sh_entries[2u * tid] = 0u;
     sh_entries[2u * tid + 1u] = 0u;
-    if (tid < 2u) sh_done[tid] = 0u;
+    if (tid < 2u) {
+        sh_done[tid] = 0u;
+        sh_behind[tid] = 0u;
+    }
     barrier();
     if (!inside) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
 
@@ -119,6 +123,7 @@ void main() {
     barrier();
 
     bool tile_done = false;
+    bool more_behind = false;  // mask: hair reaches the pixel behind what filled its samples
     uint batches = 0u;
     uint b = 0u;
     while (b < n) {
@@ -153,7 +158,8 @@ void main() {
         if (have && first + touch > FF_TILE_FRAGMENTS) atomicMin(sh_stop, e);
         barrier();
         uint m = sh_stop;
-        uvec2 left = uvec2(0u);  // pixels where this entry left a fragment
+        uvec2 left = uvec2(0u);    // pixels where this entry left a fragment
+        uvec2 behind = uvec2(0u);  // done pixels that this entry reaches
         uint k = 0u;
         if (have && e < m) {
             SegmentRaster r;
@@ -164,7 +170,12 @@ void main() {
             for (int y = lo.y; y <= hi.y; ++y) {
                 for (int x = lo.x; x <= hi.x; ++x) {
                     vec2 pxl = vec2(origin + ivec2(x, y));
-                    if (pixel_done(done_bits, x, y) || !may_touch(r, pxl + 0.5)) continue;
+                    if (!may_touch(r, pxl + 0.5)) continue;
+                    if (pixel_done(done_bits, x, y)) {
+                        uint p = uint(y * FF_STRAND_TILE + x);
+                        if (p < 32u) behind.x |= 1u << p; else behind.y |= 1u << (p - 32u);
+                        continue;
+                    }
                     float A;
                     if (pc.method == FF_HAIR_ZBUFFER) {
                         // Aliased z-buffer hair: covered, fully and opaquely, when the pixel's centre is
@@ -215,6 +226,8 @@ void main() {
             sh_first[e] = first;
             sh_pixels[e] = left;
         }
+        if (behind.x != 0u) atomicOr(sh_behind[0], behind.x);
+        if (behind.y != 0u) atomicOr(sh_behind[1], behind.y);
         barrier();
 
         // 2. Visibility: this pixel's fragments, in entry order.
@@ -284,6 +297,7 @@ void main() {
                 tail_w += a;
             }
         }
+        if (done && here != uvec2(0u)) more_behind = true;  // this batch has more for the pixel
         if (done && !was_done) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
         b += m;
         batches++;
@@ -321,10 +335,14 @@ void main() {
     } else if (pc.method == FF_HAIR_WBOIT) {
         P = wb_w > 0.0 ? T * B + (1.0 - T) * vec4(wb_c / wb_w, 1.0) : B;
     } else if (mask_vis) {
-        // The weights are exact areas: a pixel keeps the surface's share 1 - W even when every sample is
-        // covered (one strand over 94% of a pixel and all its samples is alpha 0.94). Only weights summing
-        // past 1 (overlaps the samples missed) are normalized.
-        if (W > 1.0) {
+        // The weights are exact areas, and W sums what the masks saw. When every sample is covered, what
+        // lies between them is what is behind: more hair if any reaches the pixel (a later entry of the
+        // tile, or one the tile's early stop skipped), and then the hair's weights are normalized; the
+        // surface if none does (one strand over 94% of a pixel and all its samples is alpha 0.94).
+        // Weights summing past 1 (overlaps the samples missed) are normalized too.
+        bool full = covered == uvec2(0xffffffffu);
+        more_behind = more_behind || tile_done || (sh_behind[tid >> 5u] & (1u << (tid & 31u))) != 0u;
+        if (W > 1.0 || (full && more_behind && W > 0.0)) {
             C /= W;
             W = 1.0;
         }
