@@ -7,7 +7,11 @@ Scenes (1280x720, 2048^2 shadow buffers):
   mesh100k   a ~100K-triangle sphere over a plane, directional + spot light, no hair,
              rendered with --surfaces bvh and --surfaces rayquery
   hair10k    10,000 strands x 32 segments on a head, spot + directional light
-  hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail
+  hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail;
+             the default visibility (masks on screen tiles) and the first pipeline (per-pixel lists,
+             `_lists`), each as whole frames (shadow buffers remade) and as static frames (`_static`:
+             shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`: one frame in a
+             fresh process, start-up included: the row's wall_ms is the process's)
 Each configuration runs `filiform-render --frames N --stats` (frame 1 is a warm-up: lavapipe compiles
 shaders on first use; the reported numbers are per-pass medians of frames 2..N). Timings on a
 shared CPU are noisy: compare configurations measured in one run, as ratios.
@@ -19,6 +23,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 
 def head_scene(strands, segments, width=1280, height=720, background_alpha=1):
@@ -62,9 +67,13 @@ def run(binary, scene, args, frames, workdir, name):
     cmd = [binary, path, "-o", os.path.join(workdir, name + ".png"), "--frames", str(frames), "--stats", stats,
            "-q"] + args
     print("running", " ".join(cmd[1:]), file=sys.stderr, flush=True)
+    t0 = time.monotonic()
     subprocess.run(cmd, check=True)
+    process_ms = 1000.0 * (time.monotonic() - t0)
     with open(stats) as f:
-        return json.load(f)
+        s = json.load(f)
+    s["process_ms"] = process_ms
+    return s
 
 
 def main():
@@ -84,21 +93,29 @@ def main():
                     ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
-        configs += [("hair10k", head_scene(10000, 32), full), ("hair50k", head_scene(50000, 32), full),
-                    ("hair50k_lod", head_scene(50000, 32), ["--shadow-cache", "off"])]
+        dense = head_scene(50000, 32)
+        lists = ["--visibility", "lists"]
+        configs += [("hair10k", head_scene(10000, 32), full), ("hair50k", dense, full),
+                    ("hair50k_lists", dense, full + lists),
+                    ("hair50k_lod", dense, ["--shadow-cache", "off"]),
+                    ("hair50k_lod_lists", dense, ["--shadow-cache", "off"] + lists),
+                    ("hair50k_static", dense, []), ("hair50k_static_lists", dense, lists),
+                    ("hair50k_oneshot", dense, []), ("hair50k_oneshot_lists", dense, lists)]
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for name, scene, args in configs:
             try:
-                s = run(binary, scene, args, a.frames, work, name)
+                s = run(binary, scene, args, 1 if name.endswith(("_oneshot", "_oneshot_lists")) else a.frames,
+                        work, name)
             except subprocess.CalledProcessError as e:
                 print(f"{name}: failed ({e})", file=sys.stderr)
                 continue
             row = {"config": name, "surface_path": s["surface_path"], "width": s["width"], "height": s["height"],
                    "triangles": s["triangles"], "strands": s["strands"], "segments": s["segments"],
                    "fragments": s["fragments"], "pool_MiB": s["pool_bytes"] >> 20, "bands": s["bands"],
-                   "pixel_overflow": s["pixel_overflow"], "gpu_ms": round(s["gpu_ms"], 1),
-                   "wall_ms": round(s["wall_ms"], 1)}
+                   "pixel_overflow": s["pixel_overflow"], "visibility": s.get("visibility", ""),
+                   "visibility_MiB": round(s.get("visibility_bytes", 0) / 2**20, 1), "gpu_ms": round(s["gpu_ms"], 1),
+                   "wall_ms": round(s["process_ms"] if "oneshot" in name else s["wall_ms"], 1)}
             for k, v in s["passes_ms"].items():
                 row[k + "_ms"] = round(v, 1)
             rows.append(row)
