@@ -1,9 +1,11 @@
 #version 460
-// Shader unit test: strand footprints and their exact pixel coverage (coverage.glsl); compared with a
-// polygon-clipping reference by tests/gpu/test_shaders.cpp.
+// Shader unit test: strand footprints and their exact pixel coverage (coverage.glsl), compared with a
+// polygon-clipping reference by tests/gpu/test_shaders.cpp; and the integer helpers that avoid
+// lavapipe's per-lane float-to-int conversions (floor_int, coverage_mask.glsl's span_bits).
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 #include "coverage.glsl"
+#include "coverage_mask.glsl"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
 // 6 vec4 per case, see main(); results use the explicit layout of mode 0.
@@ -11,13 +13,20 @@ layout(set = 0, binding = 0, std430) readonly buffer Cases { vec4 cases[]; };
 layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; };
 layout(push_constant) uniform Push {
     uint count;
-    uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral
+    uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral; 3: floor_int, span_bits
 } pc;
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count) return;
     uint b = 6u * i;
+    if (pc.mode == 3u) {
+        // (v, xl, xr): floor_int(v) and the row byte of the span [xl, xr]
+        vec4 c = cases[b];
+        ivec2 f = floor_int(c.xy);
+        results[b] = vec4(float(f.x), float(f.y), float(span_bits(c.z, c.w)), 0.0);
+        return;
+    }
     if (pc.mode == 2u) {
         // (a, b): the edge both ways (the sign must flip)
         vec4 c = cases[b];

@@ -1087,6 +1087,55 @@ TEST_F(ShaderCoverage, MatchesClipping) {
     expect_matches_reference("segment footprint", seg_cases, gpu_coverage(seg_cases, 1));
 }
 
+// floor_int is floor() for |v| <= 2^22 and clamps beyond (the footprint bounds of a segment near the camera
+// plane reach 1e7 px), negative values and exact integers included; span_bits sets bit i of a sample row
+// exactly when its sample x = (i + 0.5) / 8 lies in [xl, xr], ends included, for spans inside, across and
+// outside the pixel and ends exactly on samples.
+TEST_F(ShaderCoverage, IntegerHelpers) {
+    Rng rng(12);
+    std::vector<FootprintRecord> cases;
+    auto value = [&](int i) -> float {
+        switch (i % 5) {
+            case 0: return rng.uniform(-2000.0f, 2000.0f);
+            case 1: return float(rng.integer(-5000, 5000));                                  // exact integers
+            case 2: return std::nextafter(float(rng.integer(-5000, 5000)), -1e9f);            // just below one
+            case 3: return rng.uniform(-2e7f, 2e7f);                                        // clamped
+            default: return rng.uniform(-1.0f, 1.0f) * 4194304.0f;                          // up to 2^22
+        }
+    };
+    auto span_end = [&](int i) -> float {
+        switch (i % 3) {
+            case 0: return rng.uniform(-0.5f, 1.5f);
+            case 1: return (float(rng.integer(-2, 9)) + 0.5f) / 8.0f;  // exactly on a sample
+            default: return rng.uniform(-1e6f, 1e6f);
+        }
+    };
+    for (int i = 0; i < 6000; ++i) {
+        FootprintRecord r;
+        r.v[0] = glm::vec4(value(i), value(i + 1 + rng.integer(0, 3)), span_end(i), span_end(i + rng.integer(0, 2)));
+        cases.push_back(r);
+    }
+    const std::vector<FootprintRecord> gpu = gpu_coverage(cases, 3);
+    ASSERT_EQ(gpu.size(), cases.size());
+    Mismatches bad_floor("floor_int"), bad_span("span_bits");
+    for (size_t i = 0; i < cases.size(); ++i) {
+        const glm::vec4 c = cases[i].v[0], g = gpu[i].v[0];
+        for (int k = 0; k < 2; ++k) {
+            const double want = std::clamp(std::floor(double(c[k])), -4194304.0, 4194304.0);
+            if (double(g[k]) != want) bad_floor.add() << "floor_int(" << c[k] << ") = " << g[k] << ", want " << want;
+        }
+        uint32_t want = 0;
+        for (int s = 0; s < 8; ++s) {
+            const float x = (float(s) + 0.5f) / 8.0f;
+            if (c.z <= x && x <= c.w) want |= 1u << s;
+        }
+        if (uint32_t(g.z) != want)
+            bad_span.add() << "span_bits(" << c.z << ", " << c.w << ") = " << uint32_t(g.z) << ", want " << want;
+    }
+    EXPECT_EQ(bad_floor.count(), 0u) << bad_floor.report();
+    EXPECT_EQ(bad_span.count(), 0u) << bad_span.report();
+}
+
 // The signed integral of clamp(x, 0, 1) dy over the part of the edge a -> b with 0 <= y <= 1, exactly (in
 // double): clamp(x(y), 0, 1) is linear between the y where x crosses 0 and 1, so the trapezoid rule is exact
 // on each piece.
