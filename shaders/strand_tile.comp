@@ -5,9 +5,10 @@
 //  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each walks its own footprint's
 //     pixels of the tile): exact coverage A (coverage.glsl), the depth test against the hairless
 //     surface, the 8 x 8 sample mask (coverage_mask.glsl), the interpolated intensity; stored in
-//     workgroup memory (a batch ends early where FF_TILE_FRAGMENTS would overflow: the rest is the
-//     next batch's), with, per entry and pixel, the index of the fragment it left there;
-//  2. visibility (one invocation per pixel): the pixel's fragments in entry order,
+//     workgroup memory. Each entry reserves its footprint's bounding box in the tile (a batch ends
+//     early where FF_TILE_FRAGMENTS would overflow: the rest is the next batch's), stores its fragments
+//     in pixel order and marks, per pixel, that it left one there;
+//  2. visibility (one invocation per pixel): the pixel's own fragments in entry order,
 //     - mask (the A-buffer): a fragment adds its intensity with weight A x (its samples not covered
 //       yet / its samples) and covers them: exact areas stay the weights, masks only decide what
 //       hides what. A pixel whose mask is full is done. Translucent fragments (opacity < 1), and
@@ -20,6 +21,12 @@
 //     matters to neither); unsorted is independent visibility in submission order (its key).
 // A tile whose pixels are all done skips its remaining entries. Finally the hair is composited over
 // the hairless layer, and that over the background.
+//
+// On lavapipe a workgroup runs as one coroutine per SIMD chunk of 8 invocations, and each barrier is a
+// suspension point: LLVM keeps the values live across it in the coroutine's frame (memory) and
+// recomputes cheap ones after it. So the invocation index comes from the subgroup (gl_LocalInvocation*
+// were rederived with per-lane divisions in every iteration), and no float is converted to an int
+// lane by lane (floor_int, span_bits). README "Strand visibility" has the measurements.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_vote : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
