@@ -97,6 +97,21 @@ void main() {
     uint pix = px.y * cam.size.x + px.x;
     const float INF = uintBitsToFloat(0x7f800000u);
     float zs = inside ? surface_depth[pix] : 0.0;
+    vec4 bg = frame.background;
+
+    uint start = offsets[t] - pc.base;
+    // A tile row with more entries than the buffer holds lost its last ones in binning (counted there).
+    uint n = min(counts[t], start < pc.capacity ? pc.capacity - start : 0u);
+    if (n == 0u) {
+        // No hair here: the hairless layer over the background, without the workgroup's set-up and
+        // barriers (n is the same for the whole workgroup). Most of a frame's tiles are such.
+        if (inside) {
+            vec4 B = surface_color[pix];
+            out_color[pix] = vec4(B.rgb + (1.0 - B.a) * bg.rgb * bg.a, B.a + (1.0 - B.a) * bg.a);
+            out_depth[pix] = zs;
+        }
+        return;
+    }
     sh_zs[tid] = zs;
     sh_entries[2u * tid] = 0u;
     sh_entries[2u * tid + 1u] = 0u;
@@ -124,9 +139,6 @@ void main() {
     const bool mask_vis = pc.visibility == FF_VIS_MASK && pc.method == FF_HAIR_BLEND;
     const bool may_stop = pc.method == FF_HAIR_BLEND || pc.method == FF_HAIR_UNSORTED;
 
-    uint start = offsets[t] - pc.base;
-    // A tile row with more entries than the buffer holds lost its last ones in binning (counted there).
-    uint n = min(counts[t], start < pc.capacity ? pc.capacity - start : 0u);
     barrier();
 
     bool tile_done = false;
@@ -363,7 +375,6 @@ void main() {
         }
         P = vec4(C, 1.0 - T) + T * B;
     }
-    vec4 bg = frame.background;
     out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
     // Unsorted keys are submission ranks, not distances: its depth is the surface's (as with lists).
     out_depth[pix] = pc.method == FF_HAIR_UNSORTED ? zs : min(zs, near_d);
