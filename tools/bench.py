@@ -8,8 +8,8 @@ Scenes (1280x720, 2048^2 shadow buffers):
              rendered with --surfaces bvh and --surfaces rayquery
   hair10k    10,000 strands x 32 segments on a head, spot + directional light
   hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail;
-             the default visibility (masks on screen tiles) and the first pipeline (per-pixel lists,
-             `_lists`), each as whole frames (shadow buffers remade) and as static frames (`_static`:
+             the default visibility (per-pixel lists) and masks on screen tiles (`_mask`, also for
+             hair10k), each as whole frames (shadow buffers remade) and as static frames (`_static`:
              shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`: one frame in a
              fresh process, start-up included: the row's wall_ms is the process's)
 Each configuration runs `filiform-render --frames N --stats` (frame 1 is a warm-up: lavapipe compiles
@@ -93,19 +93,18 @@ def main():
                     ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
-        dense = head_scene(50000, 32)
-        lists = ["--visibility", "lists"]
-        configs += [("hair10k", head_scene(10000, 32), full), ("hair50k", dense, full),
-                    ("hair50k_lists", dense, full + lists),
+        dense, mask = head_scene(50000, 32), ["--visibility", "mask"]
+        configs += [("hair10k", head_scene(10000, 32), full), ("hair10k_mask", head_scene(10000, 32), full + mask),
+                    ("hair50k", dense, full), ("hair50k_mask", dense, full + mask),
                     ("hair50k_lod", dense, ["--shadow-cache", "off"]),
-                    ("hair50k_lod_lists", dense, ["--shadow-cache", "off"] + lists),
-                    ("hair50k_static", dense, []), ("hair50k_static_lists", dense, lists),
-                    ("hair50k_oneshot", dense, []), ("hair50k_oneshot_lists", dense, lists)]
+                    ("hair50k_lod_mask", dense, ["--shadow-cache", "off"] + mask),
+                    ("hair50k_static", dense, []), ("hair50k_static_mask", dense, mask),
+                    ("hair50k_oneshot", dense, []), ("hair50k_oneshot_mask", dense, mask)]
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for name, scene, args in configs:
             try:
-                s = run(binary, scene, args, 1 if name.endswith(("_oneshot", "_oneshot_lists")) else a.frames,
+                s = run(binary, scene, args, 1 if "_oneshot" in name else a.frames,
                         work, name)
             except subprocess.CalledProcessError as e:
                 print(f"{name}: failed ({e})", file=sys.stderr)

@@ -382,10 +382,10 @@ def data_dir_default():
 # Methods and settings: (method label, setting label, CLI arguments).
 
 def main_configs(rt_spps=(1, 4, 16, 64)):
-    c = [("blend", "mask (default)", [])]
-    # The first pipeline (per-pixel lists, back to front) is the baseline row; the k-buffers are its
-    # per-pixel limit; independent is Eq. 13.5 on the tiles.
-    c += [("blend-lists", "lists K=32", ["--visibility", "lists"])]
+    # blend: masks on screen tiles; blend-lists: the first pipeline (per-pixel lists, back to front, the
+    # default), the baseline row, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.
+    c = [("blend", "mask", ["--visibility", "mask"])]
+    c += [("blend-lists", "lists K=32 (default)", ["--visibility", "lists"])]
     c += [("blend-independent", "independent", ["--visibility", "independent"])]
     c += [("k-buffer", f"K={k}", ["--visibility", "lists", "--max-per-pixel", str(k)]) for k in (16, 8, 4)]
     c += [("unsorted", "", ["--method", "unsorted"]), ("zbuffer", "", ["--method", "zbuffer"]),
@@ -402,7 +402,8 @@ def main_configs(rt_spps=(1, 4, 16, 64)):
 
 def sweep_configs():
     """The methods the sweeps compare (each at its default setting)."""
-    return [("blend", ["--method", "blend"]), ("blend dom", ["--method", "blend", "--hair-shadows", "dom"]),
+    return [("blend", ["--method", "blend", "--visibility", "mask"]),
+            ("blend dom", ["--method", "blend", "--visibility", "mask", "--hair-shadows", "dom"]),
             ("blend lists", ["--method", "blend", "--visibility", "lists"]),
             ("k-buffer K=4", ["--visibility", "lists", "--max-per-pixel", "4"]),
             ("unsorted", ["--method", "unsorted"]), ("zbuffer", ["--method", "zbuffer"]),

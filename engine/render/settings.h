@@ -36,7 +36,7 @@ struct RenderSettings {
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
-    Visibility visibility = Visibility::mask;  // the fastest and the most accurate, measured (README "Strand visibility")
+    Visibility visibility = Visibility::lists;  // the fastest but on the densest scenes, measured (README "Strand visibility")
     uint32_t max_per_pixel = 32;     // lists: fragments sorted exactly per pixel (1..128), farther ones merged;
                                      // independent: fragments blended exactly (front to back), the rest merged;
                                      // mask: no limit (a pixel stops when its samples are covered)
