@@ -86,6 +86,13 @@ bool pixel_done(uvec2 bits, int x, int y) {
     return ((p < 32u ? bits.x : bits.y) & (1u << (p & 31u))) != 0u;
 }
 
+// Writes pixel pix: the premultiplied hair-and-surface colour P over the background, and its depth.
+void write_pixel(uint pix, vec4 P, float depth) {
+    vec4 bg = frame.background;
+    out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
+    out_depth[pix] = depth;
+}
+
 void main() {
     GpuCamera cam = frame.camera;
     uint tid = gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID;
@@ -97,7 +104,6 @@ void main() {
     uint pix = px.y * cam.size.x + px.x;
     const float INF = uintBitsToFloat(0x7f800000u);
     float zs = inside ? surface_depth[pix] : 0.0;
-    vec4 bg = frame.background;
 
     uint start = offsets[t] - pc.base;
     // A tile row with more entries than the buffer holds lost its last ones in binning (counted there).
@@ -105,11 +111,7 @@ void main() {
     if (n == 0u) {
         // No hair here: the hairless layer over the background, without the workgroup's set-up and
         // barriers (n is the same for the whole workgroup). Most of a frame's tiles are such.
-        if (inside) {
-            vec4 B = surface_color[pix];
-            out_color[pix] = vec4(B.rgb + (1.0 - B.a) * bg.rgb * bg.a, B.a + (1.0 - B.a) * bg.a);
-            out_depth[pix] = zs;
-        }
+        if (inside) write_pixel(pix, surface_color[pix], zs);
         return;
     }
     sh_zs[tid] = zs;
@@ -375,7 +377,6 @@ void main() {
         }
         P = vec4(C, 1.0 - T) + T * B;
     }
-    out_color[pix] = vec4(P.rgb + (1.0 - P.a) * bg.rgb * bg.a, P.a + (1.0 - P.a) * bg.a);
     // Unsorted keys are submission ranks, not distances: its depth is the surface's (as with lists).
-    out_depth[pix] = pc.method == FF_HAIR_UNSORTED ? zs : min(zs, near_d);
+    write_pixel(pix, P, pc.method == FF_HAIR_UNSORTED ? zs : min(zs, near_d));
 }
