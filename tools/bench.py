@@ -93,8 +93,8 @@ def main():
                     ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
-        dense, mask = head_scene(50000, 32), ["--visibility", "mask"]
-        configs += [("hair10k", head_scene(10000, 32), full), ("hair10k_mask", head_scene(10000, 32), full + mask),
+        light, dense, mask = head_scene(10000, 32), head_scene(50000, 32), ["--visibility", "mask"]
+        configs += [("hair10k", light, full), ("hair10k_mask", light, full + mask),
                     ("hair50k", dense, full), ("hair50k_mask", dense, full + mask),
                     ("hair50k_lod", dense, ["--shadow-cache", "off"]),
                     ("hair50k_lod_mask", dense, ["--shadow-cache", "off"] + mask),
