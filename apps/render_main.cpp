@@ -282,13 +282,22 @@ int main(int argc, char** argv) {
     if (width) scene.camera.width = *width;
     if (height) scene.camera.height = *height;
 
-    auto geometry = load_geometry(scene, [&](const std::string& s) { say("  " + s); });
-    if (!geometry) return error(geometry.error());
-
+    // The device first, so that an image it cannot hold is refused before the geometry is loaded; the error
+    // names the size as the user gave it.
     vk::ContextOptions opts;
     opts.validation = validation;
     auto ctx = vk::Context::create(opts);
     if (!ctx) return error(ctx.error());
+    {
+        const std::string in_scene = (scene_path.empty() ? std::string("built-in scene") : scene_path) + ": camera.";
+        auto ok = check_image_size(**ctx, scene.camera.width, scene.camera.height,
+                                   width ? std::string("--width") : in_scene + "width",
+                                   height ? std::string("--height") : in_scene + "height");
+        if (!ok) return error(ok.error());
+    }
+
+    auto geometry = load_geometry(scene, [&](const std::string& s) { say("  " + s); });
+    if (!geometry) return error(geometry.error());
     auto renderer = Renderer::create(**ctx, scene, *geometry, settings);
     if (!renderer) return error(renderer.error());
     say("device: " + (*ctx)->device_name + ", surfaces: " + ((*renderer)->ray_query() ? "ray queries" : "compute BVH") +

@@ -75,7 +75,31 @@ static Result<AccelStructure> build_as(vk::Context& ctx, VkAccelerationStructure
     return as;
 }
 
+// The hair must fit the device before anything is built: its points (and as many draw segments) go in one
+// storage buffer each. The error names the scene file and its largest hair entry, which is what to thin.
+static Result<void> check_hair_budget(const vk::Context& ctx, const SceneGeometry& geo) {
+    const StrandSet& st = geo.strands;
+    if (st.strand_count() > FF_SEG_STRAND_MASK)
+        return fail(geo.source + ": hair: " + std::to_string(st.strand_count()) + " strands, more than the limit of " +
+                    std::to_string(FF_SEG_STRAND_MASK));
+    const uint64_t points = st.point_count(), limit = ctx.properties.limits.maxStorageBufferRange;
+    if (points * sizeof(glm::vec4) <= limit) return {};
+    std::vector<uint64_t> per_entry(geo.hair_names.size(), 0);
+    for (size_t k = 0; k < st.strand_count() && k < geo.strand_material.size(); ++k)
+        if (geo.strand_material[k] < per_entry.size()) per_entry[geo.strand_material[k]] += st.first[k + 1] - st.first[k];
+    std::string largest;
+    if (!per_entry.empty()) {
+        size_t e = size_t(std::ranges::max_element(per_entry) - per_entry.begin());
+        largest = "; the largest entry, " + geo.hair_names[e] + ", has " + std::to_string(per_entry[e]);
+    }
+    return fail(geo.source + ": hair: " + std::to_string(points) + " points need " +
+                std::to_string(points * sizeof(glm::vec4) >> 20) + " MiB, more than the device's storage-buffer limit of " +
+                std::to_string(limit >> 20) + " MiB (at most " + std::to_string(limit / sizeof(glm::vec4)) + " points" +
+                largest + ")");
+}
+
 Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query, bool spatial_order) {
+    if (auto ok = check_hair_budget(ctx, geo); !ok) return std::unexpected(ok.error());
     GpuScene s;
     s.bounds = geo.bounds;
 
@@ -197,12 +221,6 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     std::vector<gpu::GpuHairMaterial> hm;
     for (auto& m : geo.materials)
         hm.push_back({glm::vec4(m.ambient, 0.0f), glm::vec4(m.specular, m.shininess), glm::vec4(m.shift_rad, 0, 0, 0)});
-    if (st.strand_count() > FF_SEG_STRAND_MASK) return fail("scene: hair: more than 2^30 strands");
-    VkDeviceSize limit = ctx.properties.limits.maxStorageBufferRange;
-    if (points.size() * sizeof(glm::vec4) > limit)
-        return fail("scene: hair: " + std::to_string(points.size()) + " points need " +
-                    std::to_string(points.size() * 16 >> 20) + " MiB, over the device's storage buffer limit of " +
-                    std::to_string(limit >> 20) + " MiB");
     FF_TRY(pb, vk::upload_new(ctx, std::span<const glm::vec4>(points), 0, "hair points"));
     FF_TRY(cb, vk::upload_new(ctx, std::span<const glm::vec4>(colors), 0, "hair colours"));
     FF_TRY(sb, vk::upload_new(ctx, std::span<const glm::uvec2>(segs), 0, "hair segments"));

@@ -22,6 +22,29 @@ Result<bool> Renderer::use_ray_query(const vk::Context& ctx, const RenderSetting
     return false;
 }
 
+static_assert(FF_MAX_LIGHTS == max_lights, "the scene parser's light limit is the frame constants' light array");
+
+Result<void> check_image_size(const vk::Context& ctx, uint32_t w, uint32_t h, const std::string& width_name,
+                              const std::string& height_name) {
+    const uint32_t limit = ctx.properties.limits.maxImageDimension2D;
+    for (auto [v, name] : {std::pair{w, &width_name}, std::pair{h, &height_name}}) {
+        if (v == 0) return fail(*name + ": 0, expected a positive size");
+        if (v > limit)
+            return fail(*name + ": " + std::to_string(v) + " exceeds the device limit of " + std::to_string(limit));
+    }
+    // The largest per-pixel buffer holds a vec4 per pixel.
+    const uint64_t bytes = uint64_t(w) * h * 16, range = ctx.properties.limits.maxStorageBufferRange;
+    // "scene.json: camera.width and camera.height", "--width and --height".
+    std::string both = width_name + " and " + height_name;
+    if (size_t colon = width_name.rfind(": "); colon != std::string::npos && height_name.starts_with(width_name.substr(0, colon + 2)))
+        both = width_name + " and " + height_name.substr(colon + 2);
+    if (bytes > range)
+        return fail(both + ": " + std::to_string(w) + "x" + std::to_string(h) + " needs " +
+                    std::to_string(bytes >> 20) + " MiB colour buffers, more than the device's storage-buffer limit of " +
+                    std::to_string(range >> 20) + " MiB (at most " + std::to_string(range / 16) + " pixels)");
+    return {};
+}
+
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                    const RenderSettings& settings) {
     FF_TRY(rq, use_ray_query(ctx, settings));
@@ -36,13 +59,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     r->scene_ = scene;
     r->settings_ = settings;
     const uint32_t w = scene.camera.width, h = scene.camera.height;
-    uint32_t limit = ctx.properties.limits.maxImageDimension2D;
-    if (w == 0 || h == 0 || w > limit || h > limit)
-        return fail("camera.width/height: " + std::to_string(w) + "x" + std::to_string(h) +
-                    " exceeds the device limit of " + std::to_string(limit) + " per side");
-    if (uint64_t(w) * h * 16 > ctx.properties.limits.maxStorageBufferRange)
-        return fail("camera.width/height: " + std::to_string(w) + "x" + std::to_string(h) +
-                    " needs colour buffers over the device's storage buffer limit");
+    if (auto ok = check_image_size(ctx, w, h, "camera.width", "camera.height"); !ok)
+        return std::unexpected(ok.error());
     if (scene.lights.size() > FF_MAX_LIGHTS)
         return fail("lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
                     std::to_string(FF_MAX_LIGHTS) + " are supported");

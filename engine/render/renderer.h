@@ -18,6 +18,12 @@
 
 namespace ff {
 
+// Whether the device can render a `width` x `height` image: each side within maxImageDimension2D, and the
+// colour buffers within one storage buffer. The error names the sides as the caller spells them
+// (`width_name`, `height_name`: "camera.width" from a scene, "--width" from the command line).
+Result<void> check_image_size(const vk::Context& ctx, uint32_t width, uint32_t height, const std::string& width_name,
+                              const std::string& height_name);
+
 class Renderer {
 public:
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,

@@ -36,6 +36,10 @@ struct StrandSet {
     size_t segment_count() const { return points.size() - strand_count(); }  // strands with >= 1 point
 };
 
+// The largest strand file (.hair, .tfx) that is read: 2 GiB, a hundred times a dense groom (50K strands x 32
+// points is 19 MB as .hair) and more than one device buffer holds, so only a broken or hostile file meets it.
+inline constexpr uint64_t max_strand_file_bytes = uint64_t{2} << 30;
+
 struct Bounds {
     glm::vec3 lo{1e30f};
     glm::vec3 hi{-1e30f};

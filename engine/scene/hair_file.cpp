@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <system_error>
 
+#include "io/file_read.h"
 #include "scene/generators.h"
 
 namespace ff {
@@ -205,16 +205,9 @@ Result<HairFile> parse_hair_bytes(std::span<const uint8_t> bytes, const std::str
 
 Result<HairFile> read_hair_file(const std::filesystem::path& path) {
     const std::string name = path.string();
-    std::error_code ec;
-    const auto file_size = std::filesystem::file_size(path, ec);
-    if (ec) return fail(name + ": file: cannot read (" + ec.message() + ")");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(name + ": file: cannot open for reading");
-    // file_size bounds the allocation; a short read (file changed underneath) is reported, not trusted.
-    std::vector<uint8_t> bytes(file_size);
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (uint64_t(in.gcount()) != file_size) return fail(name + ": file: read fewer bytes than its size");
-    return parse_hair_bytes(bytes, name);
+    auto bytes = read_regular_file(path, max_strand_file_bytes);
+    if (!bytes) return fail(name + ": file: " + bytes.error().message);
+    return parse_hair_bytes(*bytes, name);
 }
 
 Result<std::vector<uint8_t>> encode_hair_bytes(const HairFile& hair, const std::string& name) {

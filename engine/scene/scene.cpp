@@ -460,6 +460,9 @@ Scene read_scene(Object& root) {
     }
     root.color("ambient", s.ambient);
     for_each_entry(root, "lights", [&](Object& o, size_t) { s.lights.push_back(read_light(o)); });
+    if (s.lights.size() > max_lights)
+        root.ctx().error("lights", std::to_string(s.lights.size()) + " lights, at most " + std::to_string(max_lights) +
+                                       " are supported");
     // Meshes before hair: hair entries refer to meshes by index (nlohmann's object iteration order is by key,
     // so the order of reading is set here, not by the file).
     for_each_entry(root, "meshes", [&](Object& o, size_t) { s.meshes.push_back(read_mesh(o)); });

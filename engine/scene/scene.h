@@ -59,6 +59,9 @@ enum class HairSourceKind { file, scalp, fur, grass };
 // together, may ask for: 2^25 points is about 1 GiB of CPU memory with their attributes and 512 MiB on the GPU,
 // ten times a dense groom. Checked by the scene parser (naming the field) and again by the generators.
 constexpr uint64_t max_generated_points = uint64_t{1} << 25;
+// Lights a scene may have: the frame constants hold this many (FF_MAX_LIGHTS in ff_shared.h; renderer.cpp
+// asserts that the two agree).
+constexpr size_t max_lights = 8;
 
 struct ScalpParams {          // hair growing from a sphere's upper part, or from a mesh's surface
     uint32_t count = 10000;

@@ -43,6 +43,7 @@ Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void
         if (progress) progress(s);
     };
     SceneGeometry g;
+    g.source = scene.source.empty() ? "built-in scene" : scene.source.filename().string();
     std::vector<size_t> entry_first(scene.meshes.size() + 1, 0);  // entry i made meshes [first[i], first[i+1])
     for (size_t i = 0; i < scene.meshes.size(); ++i) {
         entry_first[i] = g.meshes.size();
@@ -85,8 +86,8 @@ Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void
         std::string name;
         switch (d.kind) {
             case HairSourceKind::file: {
-                name = d.file.filename().string();
-                say("loading " + name);
+                name = "hair[" + std::to_string(h) + "] (" + d.file.filename().string() + ")";
+                say("loading " + d.file.filename().string());
                 FF_TRY(file, load_strand_file(d.file));
                 s = std::move(file);
                 apply_placement(s, d.placement.scale, d.placement.translate);
@@ -97,26 +98,26 @@ Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void
                 say("growing " + name);
                 Mesh on;
                 if (d.scalp.mesh) on = entry_mesh(*d.scalp.mesh);
-                FF_TRY(grown, named(name, generate_scalp(d.scalp, d.seed, d.scalp.mesh ? &on : nullptr)));
+                FF_TRY(grown, named(g.source + ": " + name, generate_scalp(d.scalp, d.seed, d.scalp.mesh ? &on : nullptr)));
                 s = std::move(grown);
                 break;
             }
             case HairSourceKind::fur: {
                 name = "hair[" + std::to_string(h) + "] (fur)";
                 say("growing " + name);
-                FF_TRY(grown, named(name, generate_fur(d.fur, d.seed, entry_mesh(d.fur.mesh))));
+                FF_TRY(grown, named(g.source + ": " + name, generate_fur(d.fur, d.seed, entry_mesh(d.fur.mesh))));
                 s = std::move(grown);
                 break;
             }
             case HairSourceKind::grass: {
                 name = "hair[" + std::to_string(h) + "] (grass)";
                 say("growing " + name);
-                FF_TRY(grown, named(name, generate_grass(d.grass, d.seed)));
+                FF_TRY(grown, named(g.source + ": " + name, generate_grass(d.grass, d.seed)));
                 s = std::move(grown);
                 break;
             }
         }
-        auto ok = validate(s, name);
+        auto ok = validate(s, g.source + ": " + name);
         if (!ok) return std::unexpected(ok.error());
         size_t n = s.point_count();
         if (d.thickness || s.thickness.size() != n) s.thickness.assign(n, d.thickness.value_or(default_hair_thickness));
@@ -125,6 +126,7 @@ Result<SceneGeometry> load_geometry(const Scene& scene, const std::function<void
         for (auto& p : s.points) g.bounds.grow(p);
         g.strand_material.insert(g.strand_material.end(), s.strand_count(), uint32_t(g.materials.size()));
         g.materials.push_back({d.ambient, d.specular, d.shininess, float(d.shift_deg * M_PI / 180.0)});
+        g.hair_names.push_back(name);
         append(g.strands, s);
     }
     return g;

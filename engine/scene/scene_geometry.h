@@ -27,6 +27,8 @@ struct SceneGeometry {
     StrandSet strands;                     // thickness, color and transparency filled for every point
     std::vector<uint32_t> strand_material;  // per strand: index into materials
     std::vector<HairMaterial> materials;    // one per Scene::hair entry
+    std::vector<std::string> hair_names;    // one per Scene::hair entry, for messages: "hair[0] (grass)"
+    std::string source;                     // the scene file's name, for messages ("built-in scene" if none)
     Bounds bounds;                          // meshes and strands
     size_t triangle_count() const;
 };

@@ -1,11 +1,13 @@
 #include "scene/tfx_file.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <system_error>
 #include <vector>
+
+#include "io/file_read.h"
 
 namespace ff {
 namespace {
@@ -62,35 +64,50 @@ Result<StrandSet> parse_tfx_bytes(std::span<const uint8_t> bytes, const std::str
                     " vertices exceed 2^32-1 points");
 
     const uint64_t stride = major == 3 ? 12 : 16;
+    // Every array the header names, the positions first. Each must be 4-byte aligned (they hold floats), lie
+    // between the header and the end of the file, not overlap another, and together they must account for the
+    // whole file, as in every file TressFX's exporters write: a count that is too small would otherwise
+    // leave part of the file silently unread. Arrays this reader does not use are checked the same way, so a
+    // corrupt header is reported rather than half-read.
+    struct Array {
+        const char* field;
+        uint64_t offset, bytes;
+        bool open_ended = false;  // element size not documented: runs to the end of the file
+    };
+    std::vector<Array> arrays;
     const uint64_t off_positions = load_u32(h + (major == 3 ? tfx3_offset_positions_at : 12));
     if (off_positions == 0) return fail(prefix + "offsetVertexPosition: 0, the file has no positions");
-    if (auto what = check_range(off_positions, vertices * stride, header, size); !what.empty())
-        return fail(prefix + "offsetVertexPosition: " + what);
-
+    arrays.push_back({"offsetVertexPosition", off_positions, vertices * stride});
     uint64_t off_thickness = 0;
     if (major == 4) {
-        // Arrays this reader does not use are still checked, so a corrupt header is reported rather than half-read.
-        struct Unused {
-            const char* field;
-            size_t at;
-            uint64_t bytes;
+        const Array optional[] = {
+            {"offsetStrandUV", load_u32(h + 16), strands * 8},
+            {"offsetVertexUV", load_u32(h + 20), vertices * 8},
+            {"offsetStrandThickness", load_u32(h + 24), strands * 4},
+            {"offsetVertexColor", load_u32(h + 28), 0, true},
         };
-        const Unused unused[] = {
-            {"offsetStrandUV", 16, strands * 8},
-            {"offsetVertexUV", 20, vertices * 8},
-            {"offsetVertexColor", 28, 0},  // element size not documented: only the start is checked
-        };
-        for (const auto& u : unused) {
-            const uint64_t off = load_u32(h + u.at);
-            if (off == 0) continue;
-            if (auto what = check_range(off, u.bytes, header, size); !what.empty())
-                return fail(prefix + u.field + ": " + what);
-        }
+        for (const Array& o : optional)
+            if (o.offset != 0) arrays.push_back(o);
         off_thickness = load_u32(h + 24);
-        if (off_thickness != 0)
-            if (auto what = check_range(off_thickness, strands * 4, header, size); !what.empty())
-                return fail(prefix + "offsetStrandThickness: " + what);
     }
+    for (Array& a : arrays) {
+        if (a.offset % 4 != 0) return fail(prefix + a.field + ": " + num(a.offset) + " is not a multiple of 4");
+        if (a.open_ended && a.offset <= size) a.bytes = size - a.offset;
+        if (auto what = check_range(a.offset, a.bytes, header, size); !what.empty())
+            return fail(prefix + a.field + ": " + what);
+    }
+    std::ranges::sort(arrays, {}, &Array::offset);
+    for (size_t i = 1; i < arrays.size(); ++i) {
+        const Array &p = arrays[i - 1], &a = arrays[i];
+        if (a.offset < p.offset + p.bytes)
+            return fail(prefix + a.field + ": the array at byte " + num(a.offset) + " overlaps " + p.field +
+                        "'s (bytes " + num(p.offset) + " to " + num(p.offset + p.bytes) + ")");
+    }
+    const uint64_t end = arrays.back().offset + arrays.back().bytes;
+    if (end != size)
+        return fail(prefix + "file: " + num(size) + " bytes, but its arrays end at byte " + num(end) + ": " +
+                    num(size - end) + " bytes unaccounted for (numHairStrands " + num(strands) +
+                    " or numVerticesPerStrand " + num(per_strand) + " does not match the file)");
 
     // Sizes are bounded by the file size now, so allocation is safe.
     StrandSet s;
@@ -123,15 +140,9 @@ Result<StrandSet> parse_tfx_bytes(std::span<const uint8_t> bytes, const std::str
 
 Result<StrandSet> read_tfx_file(const std::filesystem::path& path) {
     const std::string name = path.string();
-    std::error_code ec;
-    const auto file_size = std::filesystem::file_size(path, ec);
-    if (ec) return fail(name + ": file: cannot read (" + ec.message() + ")");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(name + ": file: cannot open for reading");
-    std::vector<uint8_t> bytes(file_size);
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (uint64_t(in.gcount()) != file_size) return fail(name + ": file: read fewer bytes than its size");
-    return parse_tfx_bytes(bytes, name);
+    auto bytes = read_regular_file(path, max_strand_file_bytes);
+    if (!bytes) return fail(name + ": file: " + bytes.error().message);
+    return parse_tfx_bytes(*bytes, name);
 }
 
 }  // namespace ff

@@ -8,6 +8,11 @@
 // (xyz + w, a "fixed vertex" flag that is ignored here), numHairStrands * numVerticesPerStrand, root first.
 // Strand thickness, where present, is one float per strand.
 //
+// Strict, like the .hair reader: every array must be 4-byte aligned, within the file, clear of the header and
+// of the other arrays, and together they must end exactly at the end of the file (every real file does). A
+// header whose counts are too small is refused rather than read in part. The vertex-colour array, whose
+// element size is not documented, is taken to run to the end of the file, so it must be the last array.
+//
 // 3.x: a 296-byte header. Worked out from the real bear_v3.tfx (no specification at hand): bytes 0..11 hold
 // version, numHairStrands and numVerticesPerStrand as in 4.x; the uint32 at byte 144 is the byte offset of the
 // positions (296 there, right after the header), which are float3; the rest of that header is zero in the

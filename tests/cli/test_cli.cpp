@@ -276,6 +276,38 @@ TEST_F(Cli, GeneratorPointTotalOverTheLimit) {
                     {"scene.json", "hair[0].count", "exceeds the limit"});
 }
 
+// Limits found after parsing name where the value came from: the scene file and its field, or the flag.
+TEST_F(Cli, LightCountNamesTheSceneFile) {
+    std::string lights;
+    for (int i = 0; i < 9; ++i) lights += std::string(i ? "," : "") + R"({"type": "directional", "direction": [0, -1, 0]})";
+    expect_rejected(scene(R"({"lights": [)" + lights + "]}"), {"scene.json", "lights", "9 lights, at most 8"});
+}
+
+TEST_F(Cli, ImageSizeNamesTheFlagOrTheField) {
+    // The sizes come after expect_rejected's defaults would, so run() is used directly. The device allows
+    // 16384 per side (lavapipe and NVIDIA).
+    auto rejected = [&](const std::string& args, const std::string& name) {
+        CliRun r = run("-q --shadow-res 256 " + args + " -o " + quoted(out() / "image.png"));
+        EXPECT_NE(r.status, 0) << args;
+        ASSERT_EQ(r.error_lines.size(), 1u) << r.err;
+        EXPECT_NE(r.error_lines[0].find(name), std::string::npos) << "'" << name << "' in: " << r.err;
+        EXPECT_TRUE(fs::is_empty(out()));
+    };
+    rejected("--width 70000 --height 24", "--width: 70000 exceeds the device limit");
+    rejected("--width 32 --height 70000", "--height: 70000 exceeds the device limit");
+    // Both sides within the limit, the pixels not: the flags or the fields that set them are named.
+    rejected("--width 16000 --height 16000", "--width and --height: 16000x16000 needs");
+    rejected(scene(R"({"camera": {"width": 16000, "height": 16000}})"),
+             "scene.json: camera.width and camera.height: 16000x16000 needs");
+}
+
+TEST_F(Cli, HairOverTheDeviceBudgetNamesTheEntry) {
+    // 1M blades x 32 points: within the parser's 2^25-point limit, over lavapipe's 128 MiB buffer (8M points).
+    expect_rejected(scene(R"({"hair": [{"generator": "scalp", "count": 10},
+                                       {"generator": "grass", "count": 1000000, "segments": 31}]})"),
+                    {"scene.json: hair:", "points need", "hair[1] (grass), has 32000000"});
+}
+
 // A --stats path that cannot be written is found before rendering, and no image is left behind.
 TEST_F(Cli, StatsPathCheckedBeforeRendering) {
     expect_rejected("--stats " + quoted(out() / "missing" / "stats.json"), {"--stats", "does not exist"});

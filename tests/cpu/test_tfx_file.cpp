@@ -175,6 +175,40 @@ TEST(TfxFile, BadOffsets) {
     expect_error(v3, "offsetVertexPosition", "runs past the end");
 }
 
+// The arrays must account for the whole file, aligned and without overlaps, as every exporter writes them:
+// a header that declares too few strands or vertices would otherwise leave the rest silently unread.
+TEST(TfxFile, ArraysAccountForTheWholeFile) {
+    std::vector<uint8_t> o = make_tfx4(3, 4, false);
+    put32(o, 4, 2);  // 2 of the 3 strands declared: one strand's positions left over
+    expect_error(o, "file", "64 bytes unaccounted for (numHairStrands 2");
+    o = make_tfx4(2, 4, false);
+    put32(o, 8, 3);  // 3 of 4 vertices per strand declared
+    expect_error(o, "file", "32 bytes unaccounted for");
+    o = make_tfx4(2, 4, true);
+    o.resize(o.size() + 4, 0);  // trailing padding
+    expect_error(o, "file", "4 bytes unaccounted for");
+    std::vector<uint8_t> v3 = make_tfx3(3, 4);
+    put32(v3, 4, 2);
+    expect_error(v3, "file", "48 bytes unaccounted for");
+    // Misaligned and overlapping arrays.
+    o = make_tfx4(2, 4, true);
+    put32(o, 24, uint32_t(o.size() - 8 - 2));
+    expect_error(o, "offsetStrandThickness", "not a multiple of 4");
+    o = make_tfx4(2, 4, true);
+    put32(o, 24, uint32_t(o.size() - 8 - 16));  // thickness starts inside the last position
+    expect_error(o, "offsetStrandThickness", "overlaps offsetVertexPosition's");
+    // An undocumented vertex-colour array runs to the end of the file, and must come last.
+    o = make_tfx4(2, 4, false);
+    const uint32_t colors_at = uint32_t(o.size());
+    o.resize(o.size() + 8 * 16, 0);
+    put32(o, 28, colors_at);
+    auto r = parse_tfx_bytes(o, "x.tfx");
+    ASSERT_TRUE(r) << r.error().message;
+    expect_synthetic(*r, 2, 4);
+    put32(o, 16, uint32_t(o.size() - 16));  // strand UVs inside the colours
+    expect_error(o, "offsetStrandUV", "overlaps offsetVertexColor's");
+}
+
 TEST(TfxFile, NonFiniteValues) {
     std::vector<uint8_t> o = make_tfx4(2, 4, true);
     putf(o, 160 + 16 * 6 + 4, std::numeric_limits<float>::infinity());
