@@ -1,4 +1,4 @@
-add_executable(filiform-render render_main.cpp)
+add_executable(filiform-render render_main.cpp render_options.cpp)
 target_link_libraries(filiform-render PRIVATE ff_engine)
 
 # The interactive viewer: GLFW window, Vulkan swapchain on the engine's context, Dear ImGui panel
