@@ -42,7 +42,8 @@ static std::string stats_json(const FrameStats& s) {
           << ",\n  \"visibility\": \"" << s.visibility << "\", \"visibility_bytes\": " << s.visibility_bytes
           << ", \"tiles\": " << s.tiles << ", \"tile_entries\": " << s.tile_entries << ", \"tile_batches\": "
           << s.tile_batches << ", \"pixels_done\": " << s.pixels_done << ", \"tiles_done\": " << s.tiles_done
-          << ", \"hidden\": " << s.hidden << ", \"entry_overflow\": " << s.entry_overflow
+          << ", \"hidden\": " << s.hidden << ", \"entry_overflow\": " << s.entry_overflow << ", \"device_bytes\": " << s.device_bytes
+          << ", \"device_allocations\": " << s.device_allocations
           << ",\n  \"lod\": {\"strands\": "
           << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
           << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";

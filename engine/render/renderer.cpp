@@ -189,6 +189,8 @@ Result<FrameImage> Renderer::render_reference(FrameStats* stats,
         stats->triangles = gpu_->triangle_count;
         stats->strands = gpu_->strand_count;
         stats->segments = gpu_->segment_count;
+        stats->device_bytes = ctx_->device_memory_bytes();
+        stats->device_allocations = ctx_->device_allocations();
         stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     return img;
@@ -371,6 +373,8 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         stats->triangles = gpu_->triangle_count;
         stats->strands = gpu_->strand_count;
         stats->segments = gpu_->segment_count;
+        stats->device_bytes = ctx_->device_memory_bytes();
+        stats->device_allocations = ctx_->device_allocations();
         stats->retries = retries;
         switch (settings_.visibility) {
             case Visibility::mask: stats->visibility = "mask"; break;

@@ -94,6 +94,8 @@ struct FrameStats {
     uint64_t hidden = 0;                 // mask: fragments whose samples were all covered already
     uint64_t entry_overflow = 0;         // entries dropped: one tile row exceeded the entry buffer
     uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
+    uint64_t device_bytes = 0;           // device memory held by the context at the frame's end (all buffers, images)
+    uint32_t device_allocations = 0;     // and in how many allocations
     // Level of detail, camera view and all light views summed (drawn / culled / thinned strands,
     // drawn / simplified-away segments).
     uint64_t lod_strands = 0, lod_culled = 0, lod_thinned = 0, lod_segments = 0, lod_simplified = 0;

@@ -57,6 +57,16 @@ public:
     const std::string& last_validation_message() const { return last_validation_; }
     void note_validation(const char* message);
 
+    // Device memory held now by this context's buffers and images (vk::Buffer, vk::Image): bytes and
+    // allocations. Frame statistics report it; the soak tests check that it stays flat.
+    uint64_t device_memory_bytes() const { return device_bytes_.load(); }
+    uint32_t device_allocations() const { return device_allocations_.load(); }
+    void note_device_memory(int64_t bytes) {  // + on allocation, - on free
+        device_bytes_ += uint64_t(bytes);
+        if (bytes > 0) ++device_allocations_;
+        else --device_allocations_;
+    }
+
     uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) const;
 
     // Extension entry points (loaded once).
@@ -73,6 +83,8 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkFence fence_ = VK_NULL_HANDLE;
     std::atomic<uint32_t> validation_count_{0};
+    std::atomic<uint64_t> device_bytes_{0};
+    std::atomic<uint32_t> device_allocations_{0};
     std::string last_validation_;
 };
 

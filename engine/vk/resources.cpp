@@ -13,6 +13,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         std::swap(ctx_, o.ctx_);
         std::swap(handle, o.handle);
         std::swap(memory_, o.memory_);
+        std::swap(memory_bytes_, o.memory_bytes_);
         std::swap(size, o.size);
         std::swap(mapped, o.mapped);
         std::swap(address, o.address);
@@ -24,11 +25,15 @@ void Buffer::reset() {
     if (ctx_) {
         if (mapped) vkUnmapMemory(ctx_->device, memory_);
         if (handle) vkDestroyBuffer(ctx_->device, handle, nullptr);
-        if (memory_) vkFreeMemory(ctx_->device, memory_, nullptr);
+        if (memory_) {
+            vkFreeMemory(ctx_->device, memory_, nullptr);
+            ctx_->note_device_memory(-int64_t(memory_bytes_));
+        }
     }
     ctx_ = nullptr;
     handle = VK_NULL_HANDLE;
     memory_ = VK_NULL_HANDLE;
+    memory_bytes_ = 0;
     size = 0;
     mapped = nullptr;
     address = 0;
@@ -68,6 +73,8 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
     if (r != VK_SUCCESS)
         return fail(std::string("vulkan: out of memory allocating the ") + what + " buffer of " +
                     std::to_string(size >> 20) + " MiB (" + result_name(r) + ")");
+    b.memory_bytes_ = req.size;
+    ctx.note_device_memory(int64_t(req.size));
     FF_VK(vkBindBufferMemory(ctx.device, b.handle, b.memory_, 0));
     if (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
         FF_VK(vkMapMemory(ctx.device, b.memory_, 0, VK_WHOLE_SIZE, 0, &b.mapped));
@@ -125,6 +132,7 @@ Image& Image::operator=(Image&& o) noexcept {
         std::swap(handle, o.handle);
         std::swap(view, o.view);
         std::swap(memory_, o.memory_);
+        std::swap(memory_bytes_, o.memory_bytes_);
         std::swap(width, o.width);
         std::swap(height, o.height);
         std::swap(format, o.format);
@@ -136,12 +144,16 @@ void Image::reset() {
     if (ctx_) {
         if (view) vkDestroyImageView(ctx_->device, view, nullptr);
         if (handle) vkDestroyImage(ctx_->device, handle, nullptr);
-        if (memory_) vkFreeMemory(ctx_->device, memory_, nullptr);
+        if (memory_) {
+            vkFreeMemory(ctx_->device, memory_, nullptr);
+            ctx_->note_device_memory(-int64_t(memory_bytes_));
+        }
     }
     ctx_ = nullptr;
     handle = VK_NULL_HANDLE;
     view = VK_NULL_HANDLE;
     memory_ = VK_NULL_HANDLE;
+    memory_bytes_ = 0;
 }
 
 Result<Image> Image::create(Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
@@ -176,6 +188,8 @@ Result<Image> Image::create(Context& ctx, uint32_t width, uint32_t height, VkFor
     mai.memoryTypeIndex = type;
     r = vkAllocateMemory(ctx.device, &mai, nullptr, &img.memory_);
     if (r != VK_SUCCESS) return fail(std::string("vulkan: out of memory for the ") + what + " image (" + result_name(r) + ")");
+    img.memory_bytes_ = req.size;
+    ctx.note_device_memory(int64_t(req.size));
     FF_VK(vkBindImageMemory(ctx.device, img.handle, img.memory_, 0));
     VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vci.image = img.handle;

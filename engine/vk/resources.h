@@ -35,6 +35,7 @@ public:
 private:
     Context* ctx_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkDeviceSize memory_bytes_ = 0;  // as allocated (the requirement's size), for Context's live count
 };
 
 // Copies bytes into a buffer (directly when mapped, else through a staging buffer).
@@ -69,6 +70,7 @@ public:
 private:
     Context* ctx_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkDeviceSize memory_bytes_ = 0;  // as allocated (the requirement's size), for Context's live count
 };
 
 // A resource bound at one binding of a push-descriptor set.

@@ -1,10 +1,12 @@
 // The real filiform-view binary in scripted mode under a virtual X server (xvfb-run), with the
 // validation layer on: its full-quality frame must be filiform-render's frame, a resize must go
 // through swapchain recreation cleanly, and a bad scene must fail with one error line.
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -120,6 +122,29 @@ TEST_F(Viewer, ResizeAndOrbitRunClean) {
     ASSERT_TRUE(b.has_value()) << b.error().message;
     EXPECT_EQ(b->width, 128u);
     EXPECT_EQ(b->height, 80u);
+}
+
+// Soak: 300 scripted frames orbiting a full turn (preview frames, the full frame at the end) peak at the
+// same resident memory as 30 do. The peak is read from the children's rusage (the largest waited-for
+// descendant so far: the short run's peak after it, the larger of the two after the long one), so a leak of
+// 50 KiB a frame would show as 13 MiB.
+TEST_F(Viewer, SoakHoldsMemoryFlat) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
+    auto peak_kib = [] {
+        rusage u{};
+        getrusage(RUSAGE_CHILDREN, &u);
+        return long(u.ru_maxrss);
+    };
+    ViewerRun a = run("filiform-view", "scene.json --frames 30 --orbit 36 -q", true);
+    ASSERT_EQ(a.status, 0) << a.err;
+    const long short_peak = peak_kib();
+    ViewerRun b = run("filiform-view", "scene.json --frames 300 --orbit 360 -q", true);
+    ASSERT_EQ(b.status, 0) << b.err;
+    const long long_peak = peak_kib();
+    EXPECT_LT(long_peak - short_peak, 16 * 1024) << "peak resident memory " << short_peak / 1024 << " MiB after 30 frames, "
+                                                  << long_peak / 1024 << " MiB after 300";
+    std::printf("[ soak     ] viewer peak resident memory: %ld MiB after 30 frames, %ld MiB after 300\n",
+                short_peak / 1024, long_peak / 1024);
 }
 
 // A bad scene fails before any window opens: non-zero exit, one error line naming file and field.

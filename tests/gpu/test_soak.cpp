@@ -1,0 +1,126 @@
+// Soak: hundreds of frames, and scenes loaded, rendered and dropped again and again (what the viewer's hot
+// reload does), with good and bad scenes mixed, through one Vulkan context. Memory must stay flat: the
+// context's device memory (every buffer and image, counted by vk::Buffer/vk::Image) returns exactly to its
+// baseline, and the process's resident memory grows by less than a stated bound after a warm-up (the driver
+// compiles and caches shaders during the first frames; a leak of one frame's smallest buffer, 96x72 floats,
+// would add 27 KiB a frame: 8 MiB over 300 frames).
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include "support.h"
+
+namespace ff::test {
+namespace {
+
+// Resident memory of this process, bytes (/proc/self/statm, second field, in pages).
+uint64_t resident_bytes() {
+    FILE* f = std::fopen("/proc/self/statm", "r");
+    if (!f) return 0;
+    unsigned long long size = 0, resident = 0;
+    const int n = std::fscanf(f, "%llu %llu", &size, &resident);
+    std::fclose(f);
+    return n == 2 ? resident * uint64_t(sysconf(_SC_PAGESIZE)) : 0;
+}
+
+constexpr uint64_t kMiB = uint64_t{1} << 20;
+
+// Two small scenes that differ in everything the renderer sizes by: resolution, lights, meshes, strand and
+// point counts.
+const char* scene_a = R"({
+  "camera": {"eye": [0, 1.5, 1.6], "target": [0, 1.4, 0], "fov_y": 35, "width": 96, "height": 72},
+  "lights": [ {"type": "directional", "direction": [-0.6, -0.5, -0.7]},
+              {"type": "spot", "position": [0.8, 2.6, 1.0], "direction": [-0.8, -1.2, -1.0], "cone_deg": 30} ],
+  "meshes": [ {"shape": "sphere", "radius": 0.3, "subdivisions": 24, "translate": [0, 1.4, 0]},
+              {"shape": "plane", "size": [3, 3], "translate": [0, 1.0, 0]} ],
+  "hair": [ {"generator": "scalp", "seed": 3, "count": 400, "segments": 8, "length": 0.4,
+             "sphere": {"center": [0, 1.4, 0], "radius": 0.3}} ] })";
+const char* scene_b = R"({
+  "camera": {"eye": [0, 0.6, 2.5], "target": [0, 0.1, 0], "fov_y": 40, "width": 80, "height": 60},
+  "lights": [ {"type": "spot", "position": [1, 2, 1], "direction": [-1, -2, -1], "cone_deg": 40} ],
+  "meshes": [ {"shape": "plane", "size": [2, 2]} ],
+  "hair": [ {"generator": "grass", "seed": 5, "count": 900, "segments": 5, "size": [1.5, 1.5]} ] })";
+
+Scene parse(const char* text) {
+    auto parsed = parse_scene_json(text, "soak.json");
+    EXPECT_TRUE(parsed.has_value()) << (parsed ? "" : parsed.error().message);
+    return parsed ? parsed->scene : Scene{};
+}
+
+class Soak : public GpuTest {};
+
+// 300 frames with the shadow buffers remade every frame (as moving hair needs), on the tiled and the list
+// visibility: no allocation after the first frame, and resident memory flat.
+TEST_F(Soak, FramesHoldMemoryFlat) {
+    Scene scene = parse(scene_a);
+    auto geo = load_geometry(scene);
+    ASSERT_TRUE(geo.has_value()) << geo.error().message;
+    for (Visibility v : {Visibility::lists, Visibility::mask}) {
+        RenderSettings settings;
+        settings.cache_shadows = false;
+        settings.shadow_res = 256;
+        settings.visibility = v;
+        auto r = Renderer::create(context(), scene, *geo, settings);
+        ASSERT_TRUE(r.has_value()) << r.error().message;
+        uint64_t device = 0, rss = 0;
+        uint32_t allocations = 0;
+        for (int frame = 0; frame < 150; ++frame) {
+            auto img = (*r)->render();
+            ASSERT_TRUE(img.has_value()) << img.error().message;
+            if (frame == 9) {
+                device = context().device_memory_bytes();
+                allocations = context().device_allocations();
+                rss = resident_bytes();
+            }
+        }
+        EXPECT_EQ(context().device_memory_bytes(), device) << "device memory changed between frames 10 and 150";
+        EXPECT_EQ(context().device_allocations(), allocations);
+        const uint64_t grown = resident_bytes() - std::min(rss, resident_bytes());
+        EXPECT_LT(grown, 8 * kMiB) << "resident memory grew by " << grown / kMiB << " MiB over 140 frames";
+        std::printf("[ soak     ] %s: 150 frames, resident memory %+.1f MiB after frame 10, device %.1f MiB in %u "
+                    "allocations\n",
+                    v == Visibility::lists ? "lists" : "mask", double(resident_bytes()) / kMiB - double(rss) / kMiB,
+                    double(device) / kMiB, allocations);
+    }
+}
+
+// Reload, as the viewer does it: parse, load, upload, create, render, drop; bad scenes in between (a JSON
+// error, a bad field, and a good scene with settings the renderer refuses only after the upload, so a
+// half-built renderer is dropped). After every cycle the device memory is back at its baseline exactly.
+TEST_F(Soak, ReloadLoopReturnsMemory) {
+    const uint64_t device_before = context().device_memory_bytes();
+    const uint32_t allocations_before = context().device_allocations();
+    uint64_t rss = 0;
+    constexpr int cycles = 24;
+    for (int cycle = 0; cycle < cycles; ++cycle) {
+        {
+            Scene scene = parse(cycle % 2 ? scene_b : scene_a);
+            auto geo = load_geometry(scene);
+            ASSERT_TRUE(geo.has_value()) << geo.error().message;
+            RenderSettings settings;
+            settings.shadow_res = 256;
+            settings.visibility = cycle % 3 == 0 ? Visibility::mask : Visibility::lists;
+            auto r = Renderer::create(context(), scene, *geo, settings);
+            ASSERT_TRUE(r.has_value()) << r.error().message;
+            for (int frame = 0; frame < 2; ++frame) ASSERT_TRUE((*r)->render().has_value());
+
+            settings.pcf = 40;  // refused by Renderer::create after the scene is on the device
+            auto refused = Renderer::create(context(), scene, *geo, settings);
+            ASSERT_FALSE(refused.has_value());
+        }
+        EXPECT_FALSE(parse_scene_json("{\"camera\": {\"fov_y\": 40,", "soak.json").has_value());
+        EXPECT_FALSE(parse_scene_json(R"({"lights": [{"type": "laser"}]})", "soak.json").has_value());
+        ASSERT_EQ(context().device_memory_bytes(), device_before) << "cycle " << cycle;
+        ASSERT_EQ(context().device_allocations(), allocations_before) << "cycle " << cycle;
+        if (cycle == 3) rss = resident_bytes();
+    }
+    const uint64_t grown = resident_bytes() - std::min(rss, resident_bytes());
+    EXPECT_LT(grown, 16 * kMiB) << "resident memory grew by " << grown / kMiB << " MiB over " << cycles - 4
+                                << " reloads";
+    std::printf("[ soak     ] %d reloads: resident memory %+.1f MiB after reload 4; device memory back to %.1f MiB\n",
+                cycles, double(resident_bytes()) / kMiB - double(rss) / kMiB, double(device_before) / kMiB);
+}
+
+}  // namespace
+}  // namespace ff::test
