@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const ff_fuzz::fs::path input = dir / (binary ? "in.glb" : "in.gltf");
     ff_fuzz::write_file(input, data, size);
     auto meshes = ff::load_gltf(input);
-    if (meshes) {
+    if (ff_fuzz::accepted(meshes)) {
         for (const ff::Mesh& m : *meshes) {
             if (m.positions.size() != m.normals.size() || m.indices.size() % 3 != 0) __builtin_trap();
             for (uint32_t i : m.indices)

@@ -18,11 +18,12 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     auto parsed = ff::parse_hair_bytes(std::span<const uint8_t>(data, size), "fuzz.hair");
-    if (!parsed) return 0;
+    if (!ff_fuzz::accepted(parsed)) return 0;
     const ff::HairFile& h = *parsed;
 
     auto encoded = ff::encode_hair_bytes(h, "fuzz.hair");
     if (!encoded) {
+        ff_fuzz::check_message(encoded.error());
         // The one thing the reader accepts that the writer cannot store: a hair of more than 65535 segments,
         // possible only in a file without a segments array (default_segments applies to every hair).
         for (size_t s = 0; s < h.strands.strand_count(); ++s)

@@ -75,9 +75,17 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     auto parsed = ff::parse_scene_json(text, scene_path);
-    if (!parsed || !cheap_enough(parsed->scene)) return 0;
+    if (!ff_fuzz::accepted(parsed)) return 0;
+    if (!cheap_enough(parsed->scene)) {
+        if (ff_fuzz::verbose()) std::fprintf(stderr, "  -> geometry not loaded (too much work or other files)\n");
+        return 0;
+    }
     auto geometry = ff::load_geometry(parsed->scene);
-    if (geometry) {
+    if (ff_fuzz::verbose())
+        std::fprintf(stderr, "  -> geometry: %s\n", geometry ? "loaded" : geometry.error().message.c_str());
+    if (!geometry) {
+        ff_fuzz::check_message(geometry.error());
+    } else {
         const ff::SceneGeometry& g = *geometry;
         if (g.strand_material.size() != g.strands.strand_count()) __builtin_trap();
         if (g.materials.size() != parsed->scene.hair.size()) __builtin_trap();

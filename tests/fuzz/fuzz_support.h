@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -15,12 +16,57 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "core/result.h"
+
 namespace ff_fuzz {
 
 namespace fs = std::filesystem;
 
 inline void check(bool ok) {
     if (!ok) __builtin_trap();
+}
+
+// Properties of every error a reader returns (engine/core/text.h): one line a person reads in a terminal, so no
+// C0 control character, DEL or UTF-8-encoded C1 control, and short. With FF_FUZZ_EXPECT_ERROR set in the
+// environment (tools/fuzz.sh sets it for the regression files) an input that is accepted is a failure too.
+inline void check_message(const ff::Error& e) {
+    const std::string& m = e.message;
+    check(!m.empty() && m.size() <= 2000);
+    for (size_t i = 0; i < m.size(); ++i) {
+        const auto c = static_cast<unsigned char>(m[i]);
+        check(c >= 0x20 && c != 0x7f);
+        if (c == 0xc2 && i + 1 < m.size()) {
+            const auto n = static_cast<unsigned char>(m[i + 1]);
+            check(n < 0x80 || n > 0x9f);
+        }
+    }
+}
+inline bool expect_error() {
+    static const bool on = [] {
+        const char* v = std::getenv("FF_FUZZ_EXPECT_ERROR");
+        return v && *v && std::strcmp(v, "0") != 0;
+    }();
+    return on;
+}
+// FF_FUZZ_VERBOSE set: each reader call's outcome goes to stderr (to see what a seed or reproducer does);
+// otherwise the targets print nothing.
+inline bool verbose() {
+    static const bool on = [] {
+        const char* v = std::getenv("FF_FUZZ_VERBOSE");
+        return v && *v && std::strcmp(v, "0") != 0;
+    }();
+    return on;
+}
+// The result of one reader call: its error checked, or (when errors are expected) its success refused.
+template <class T>
+bool accepted(const ff::Result<T>& r) {
+    if (verbose()) std::fprintf(stderr, "  -> %s\n", r ? "accepted" : r.error().message.c_str());
+    if (!r) {
+        check_message(r.error());
+        return false;
+    }
+    check(!expect_error());
+    return true;
 }
 
 // Folders made by private_dir, removed at normal exit (libFuzzer exits through exit() when a run ends).
