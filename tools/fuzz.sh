@@ -26,6 +26,13 @@ declare -A data_ext=([hair]="hair" [tfx]="tfx" [scene]="" [gltf]="glb gltf")
 # Limits for every run: memory (a single malloc over malloc_limit is reported too), seconds per input.
 limits=(-rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:allocator_may_return_null=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# Symbolized stack traces in reports: clang-19's own llvm-symbolizer when installed, else any on PATH.
+if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ]; then
+  for s in /usr/lib/llvm-19/bin/llvm-symbolizer "$(command -v llvm-symbolizer-19 || true)" \
+           "$(command -v llvm-symbolizer || true)" "$(command -v llvm-symbolizer-14 || true)"; do
+    if [ -n "$s" ] && [ -x "$s" ]; then export ASAN_SYMBOLIZER_PATH=$s; break; fi
+  done
+fi
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
 # ---- build ----
@@ -51,19 +58,26 @@ mkdir -p "$artifacts" "$logs"
 work=$(mktemp -d "${TMPDIR:-/tmp}/ff_fuzz_run.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-# Prints what a failed run left: its log's tail, then each reproducer as a path, hex and base64.
-report_failure() {  # target log artifact_dir
+# Prints one reproducer: its path, a command to replay it, its bytes as hex (the start) and base64.
+dump_input() {  # target file
+  local t=$1 f=$2
+  echo "---- fuzz_$t reproducer: $f ($(stat -c %s "$f") bytes)"
+  echo "  replay: FF_FUZZ_VERBOSE=1 $bin/fuzz_$t $f"
+  echo "  hex (first 1024 bytes):"
+  head -c 1024 "$f" | od -A x -t x1z -v | sed 's/^/    /'
+  echo "  base64 (first 192 KiB):"
+  head -c 196608 "$f" | base64 -w 120 | sed 's/^/    /'
+}
+
+# Prints what a failed run left: its log's tail, then each reproducer libFuzzer wrote (crash-, leak-, timeout-,
+# oom-, slow-unit-) and any further files given.
+report_failure() {  # target log artifact_dir [file...]
   local t=$1 log=$2 dir=$3 f
+  shift 3
   echo "---- fuzz_$t: last lines of $log"
   tail -n 60 "$log" | sed 's/^/  /'
-  for f in "$dir"/crash-* "$dir"/leak-* "$dir"/timeout-* "$dir"/oom-* "$dir"/slow-unit-*; do
-    [ -f "$f" ] || continue
-    echo "---- fuzz_$t reproducer: $f ($(stat -c %s "$f") bytes)"
-    echo "  replay: FF_FUZZ_VERBOSE=1 $bin/fuzz_$t $f"
-    echo "  hex (first 1024 bytes):"
-    head -c 1024 "$f" | od -A x -t x1z -v | sed 's/^/    /'
-    echo "  base64 (first 192 KiB):"
-    head -c 196608 "$f" | base64 -w 120 | sed 's/^/    /'
+  for f in "$dir"/crash-* "$dir"/leak-* "$dir"/timeout-* "$dir"/oom-* "$dir"/slow-unit-* "$@"; do
+    [ -f "$f" ] && dump_input "$t" "$f"
   done
 }
 
@@ -80,8 +94,9 @@ for t in "${targets[@]}"; do
     echo "fuzz: fuzz_$t: ${#files[@]} regression inputs, each a clean error"
   else
     echo "fuzz: FAILED: fuzz_$t on its regression inputs (log $log)"
-    grep -E '^Running: ' "$log" | tail -n 1 | sed 's/^/  last input: /' || true
-    report_failure "$t" "$log" "$dir"
+    # Files given as arguments are run without writing a crash file: the input is the last one started.
+    last=$(sed -n 's/^Running: //p' "$log" | tail -n 1)
+    report_failure "$t" "$log" "$dir" ${last:+"$last"}
     failed=1
   fi
 done
@@ -98,7 +113,7 @@ fuzz_one() {  # target: runs in the background, leaves $logs/fuzz_$t.log and $wo
       else head -c 16384 "$f" > "$corpus/data_prefix_$(basename "$f")"; fi
     done
   fi
-  "$bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="${max_len[$t]}" "${limits[@]}" \
+  env -u FF_FUZZ_EXPECT_ERROR "$bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="${max_len[$t]}" "${limits[@]}" \
     -dict="$root/tests/fuzz/fuzz_$t.dict" -fork=0 -report_slow_units=2 -print_final_stats=1 -artifact_prefix="$dir/" \
     > "$logs/fuzz_$t.log" 2>&1 || rc=$?
   echo "$rc" > "$work/$t.rc"
