@@ -57,6 +57,8 @@ rm -rf "$artifacts" "$logs"
 mkdir -p "$artifacts" "$logs"
 work=$(mktemp -d "${TMPDIR:-/tmp}/ff_fuzz_run.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/tmp"
+export TMPDIR="$work/tmp"  # the targets' own temporary folders (fuzz_gltf, fuzz_scene) go with the rest
 
 # Prints one reproducer: its path, a command to replay it, its bytes as hex (the start) and base64.
 dump_input() {  # target file

@@ -3,12 +3,13 @@
 // Everything here fails with __builtin_trap: a broken harness must not look like a clean run.
 #pragma once
 
+#include <cerrno>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -69,30 +70,27 @@ bool accepted(const ff::Result<T>& r) {
     return true;
 }
 
-// Folders made by private_dir, removed at normal exit (libFuzzer exits through exit() when a run ends).
-inline std::vector<fs::path>& made_dirs() {
-    static std::vector<fs::path> dirs;
-    return dirs;
-}
-inline void remove_made_dirs() {
-    for (const fs::path& d : made_dirs()) {
-        std::error_code ec;
-        fs::remove_all(d, ec);
-    }
-}
-
-// A fresh folder of our own under $TMPDIR (or /tmp), as an absolute, normalized path.
+// A fresh folder of our own under $TMPDIR (or /tmp), as an absolute, normalized path, named
+// "ff_<tag>_p<pid>_XXXXXX". libFuzzer ends a process with _Exit, so no exit handler or static destructor can
+// remove it; instead each start removes the folders of this tag whose process no longer runs.
 inline fs::path private_dir(const char* tag) {
     std::error_code ec;
     fs::path base = fs::temp_directory_path(ec);
     if (ec) base = "/tmp";
-    std::string templ = (base / (std::string("ff_") + tag + "_XXXXXX")).string();
+    const std::string prefix = std::string("ff_") + tag + "_p";
+    for (fs::directory_iterator it(base, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind(prefix, 0) != 0) continue;
+        const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+        if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) {
+            std::error_code ignored;
+            fs::remove_all(it->path(), ignored);
+        }
+    }
+    std::string templ = (base / (prefix + std::to_string(::getpid()) + "_XXXXXX")).string();
     check(::mkdtemp(templ.data()) != nullptr);
     fs::path dir = fs::canonical(templ, ec);
     check(!ec);
-    static std::once_flag once;
-    std::call_once(once, [] { std::atexit(remove_made_dirs); });
-    made_dirs().push_back(dir);
     return dir;
 }
 
