@@ -85,7 +85,7 @@ Result<RenderOptions> parse_render_options(std::span<const char* const> args) {
             return o;
         } else if (a == "-o" || a == "--output") {
             const char* v = value();
-            if (!v) return fail(a + ": expects a file name");
+            if (!v || !*v) return fail(a + ": expects a file name");
             o.output = v;
         } else if (a == "--width" || a == "--height") {
             uint32_t v;
@@ -165,7 +165,7 @@ Result<RenderOptions> parse_render_options(std::span<const char* const> args) {
             if (!uint_opt(o.frames) || o.frames == 0) return fail("--o.frames: expects a positive integer");
         } else if (a == "--stats") {
             const char* v = value();
-            if (!v) return fail("--stats: expects a file name");
+            if (!v || !*v) return fail("--stats: expects a file name");
             o.stats_path = v;
         } else if (a == "--validation") {
             o.validation = true;

@@ -15,14 +15,14 @@ build="${1:-build-fuzz}"
 seconds="${2:-45}"
 parallel="${FF_FUZZ_PARALLEL:-2}"
 min_runs="${FF_FUZZ_MIN_RUNS:-10000}"
-read -r -a targets <<< "${FF_FUZZ_TARGETS:-hair tfx scene gltf}"
+read -r -a targets <<< "${FF_FUZZ_TARGETS:-hair tfx scene gltf options}"
 data_dir="$root/../shared/data"
 start=$SECONDS
 
 # Largest input per target: headers plus a few thousand points for the binary formats, a few pages of JSON.
-declare -A max_len=([hair]=262144 [tfx]=262144 [scene]=65536 [gltf]=65536)
+declare -A max_len=([hair]=262144 [tfx]=262144 [scene]=65536 [gltf]=65536 [options]=4096)
 # Real files used as extra seeds (whole when they fit max_len, else their first 16 KiB).
-declare -A data_ext=([hair]="hair" [tfx]="tfx" [scene]="" [gltf]="glb gltf")
+declare -A data_ext=([hair]="hair" [tfx]="tfx" [scene]="" [gltf]="glb gltf" [options]="")
 # Limits for every run: memory (a single malloc over malloc_limit is reported too), seconds per input.
 limits=(-rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:allocator_may_return_null=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"

@@ -248,6 +248,15 @@ TEST_F(Cli, ResolutionOverDeviceLimit) {
 
 TEST_F(Cli, UnknownOption) { expect_rejected("--frobnicate", {"--frobnicate"}); }
 
+// Found by the option fuzzer: an empty file name was taken for -o, and an empty --stats meant no stats.
+TEST_F(Cli, EmptyFileNamesRefused) {
+    expect_rejected("--stats ''", {"--stats: expects a file name"});
+    CliRun r = run("-q --width 32 --height 24 --shadow-res 256 -o ''");
+    EXPECT_EQ(r.status, 2);
+    ASSERT_EQ(r.error_lines.size(), 1u) << r.err;
+    EXPECT_NE(r.error_lines[0].find("-o: expects a file name"), std::string::npos) << r.err;
+}
+
 // Deep-opacity settings out of range: one line naming the setting, no output.
 TEST_F(Cli, BadDeepOpacitySettings) {
     expect_rejected("--hair-shadows dom --dom-res 99999", {"dom-res"});

@@ -59,8 +59,12 @@ else()
 endif()
 target_link_libraries(ff_fuzz_engine PUBLIC glm::glm nlohmann_json::nlohmann_json ${FF_FUZZ_TINYGLTF})
 
-foreach(target fuzz_hair fuzz_tfx fuzz_scene fuzz_gltf)
+foreach(target fuzz_hair fuzz_tfx fuzz_scene fuzz_gltf fuzz_options)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE ff_fuzz_engine)
   target_link_options(${target} PRIVATE ${FF_FUZZ_LINK_FLAGS})
 endforeach()
+
+# filiform-render's option parser (apps/render_options.cpp): header-only engine types apart from core/text.h.
+target_sources(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps/render_options.cpp)
+target_include_directories(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps)

@@ -334,13 +334,47 @@ def scene_seeds():
         '{"camera": {"fov_y": 0.' + "0" * 398 + "1}}")
 
 
+# ---- filiform-render's command line: arguments separated by NUL ------------------------------------------
+
+def args(*a):
+    return "\0".join(a)
+
+
+def options_seeds():
+    put("corpus", "options", "scene_output.args", args("scene.json", "-o", "out.exr", "--width", "640", "--height", "360"))
+    put("corpus", "options", "methods.args", args("--method", "raytrace", "--spp", "16", "--surfaces", "bvh", "-q"))
+    put("corpus", "options", "visibility.args", args("--visibility", "mask", "--max-per-pixel", "8",
+                                                     "--fragment-budget", "64", "--frames", "4", "--stats", "s.json"))
+    put("corpus", "options", "shadows.args", args("--hair-shadows", "dom", "--dom-layers", "6", "--dom-res", "512",
+                                                  "--dom-spacing", "0.002", "--dom-growth", "1.5", "--dom-pcf", "3",
+                                                  "--shadow-res", "1024", "--pcf", "5", "--shadow-cache", "off"))
+    put("corpus", "options", "lod.args", args("--lod", "on", "--lod-px", "0.5", "--no-hair", "--validation",
+                                              "--surface-spp", "2"))
+    put("corpus", "options", "help.args", args("--help"))
+    # Each must be refused with one clean line.
+    put("regressions", "options", "unknown_ansi.args", args("--\x1b[2Jgone\nnext"))
+    put("regressions", "options", "value_missing.args", args("--width"))
+    put("regressions", "options", "width_zero.args", args("--width", "0"))
+    put("regressions", "options", "width_negative.args", args("--width", "-1"))
+    put("regressions", "options", "width_2_32.args", args("--width", "4294967296"))
+    put("regressions", "options", "lod_px_nan.args", args("--lod-px", "nan"))
+    put("regressions", "options", "dom_growth_inf.args", args("--dom-growth", "inf"))
+    put("regressions", "options", "method_10k.args", args("--method", "x" * 10000))
+    put("regressions", "options", "two_scenes.args", args("a.json", "b.json"))
+    put("regressions", "options", "budget_zero.args", args("--fragment-budget", "0"))
+    # Found by fuzz_options: an empty -o (or --stats) was taken as a file name ("" or, for --stats, none at all).
+    put("regressions", "options", "output_empty.args", args("%tscene.json", "-o", "i.json", "-o", ""))
+    put("regressions", "options", "stats_empty.args", args("--stats", ""))
+
+
 def main():
     hair_seeds()
     tfx_seeds()
     gltf_seeds()
     scene_seeds()
+    options_seeds()
     for kind in ("corpus", "regressions"):
-        for target in ("hair", "tfx", "scene", "gltf"):
+        for target in ("hair", "tfx", "scene", "gltf", "options"):
             os.makedirs(os.path.join(HERE, kind, target), exist_ok=True)
     for path, data in sorted(written.items()):
         with open(path, "wb") as f:
