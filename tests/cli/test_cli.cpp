@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -247,6 +249,47 @@ TEST_F(Cli, ResolutionOverDeviceLimit) {
 }
 
 TEST_F(Cli, UnknownOption) { expect_rejected("--frobnicate", {"--frobnicate"}); }
+
+// The README's synopsis of filiform-render names exactly the options --help lists (-o and -q standing for
+// --output and --quiet), so that neither drifts from the parser.
+TEST_F(Cli, ReadmeSynopsisListsEveryOption) {
+    const char* src = std::getenv("FF_SOURCE_DIR");
+    if (!src) GTEST_SKIP() << "FF_SOURCE_DIR is not set (ctest sets it)";
+    const std::string readme = read_text(fs::path(src) / "README.md");
+    const size_t section = readme.find("## filiform-render\n");
+    ASSERT_NE(section, std::string::npos);
+    const size_t open = readme.find("```\n", section), close = readme.find("```", open + 4);
+    ASSERT_NE(close, std::string::npos);
+    const std::string synopsis = readme.substr(open + 4, close - open - 4);
+    auto flags = [](const std::string& text) {
+        std::set<std::string> out;
+        for (size_t i = text.find("-"); i != std::string::npos; i = text.find("-", i + 1)) {
+            if (i > 0 && (std::isalnum(static_cast<unsigned char>(text[i - 1])) || text[i - 1] == '-')) continue;
+            size_t j = i + 1;
+            if (j < text.size() && text[j] == '-') ++j;
+            const size_t start = j;
+            while (j < text.size() && (std::islower(static_cast<unsigned char>(text[j])) || text[j] == '-')) ++j;
+            if (j == start) continue;
+            std::string f = text.substr(i, j - i);
+            if (f == "-o") f = "--output";
+            if (f == "-q") f = "--quiet";
+            if (f == "-h") f = "--help";
+            out.insert(f);
+        }
+        return out;
+    };
+    ASSERT_EQ(std::system((quoted(binary()) + " --help > " + quoted(dir_ / "help.txt")).c_str()), 0);
+    std::set<std::string> from_help = flags(read_text(dir_ / "help.txt")), from_readme = flags(synopsis);
+    from_help.insert("--help");  // the synopsis need not list --help
+    from_readme.insert("--help");
+    std::string missing, extra;
+    for (auto& f : from_help)
+        if (!from_readme.count(f)) missing += " " + f;
+    for (auto& f : from_readme)
+        if (!from_help.count(f)) extra += " " + f;
+    EXPECT_TRUE(missing.empty()) << "in --help but not in the README's synopsis:" << missing;
+    EXPECT_TRUE(extra.empty()) << "in the README's synopsis but not in --help:" << extra;
+}
 
 // Found by the option fuzzer: an empty file name was taken for -o, and an empty --stats meant no stats.
 TEST_F(Cli, EmptyFileNamesRefused) {
