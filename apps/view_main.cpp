@@ -20,6 +20,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
 
+#include "core/text.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
@@ -41,7 +42,7 @@ const char* usage =
     "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
     "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32)\n"
     "  --fragment-budget MIB    fragment node pool budget (default 256)\n"
-    "  --hair-shadows on|off    hair in the shadow buffers (default on)\n"
+    "  --hair-shadows MODE      binary (hair an opaque occluder, default), dom (deep opacity maps) or none\n"
     "  --no-hair                start with the strands hidden\n"
     "  --validation             enable the Khronos validation layer (also FF_VALIDATION=1)\n"
     "  -q, --quiet              print errors only\n"
@@ -817,7 +818,7 @@ int Viewer::run_scripted() {
 int main(int argc, char** argv) {
     Options opt;
     auto bad = [&](const std::string& msg) {
-        std::fprintf(stderr, "filiform-view: %s\n", msg.c_str());
+        std::fprintf(stderr, "filiform-view: error: %s\n", msg.c_str());
         return 2;
     };
     for (int i = 1; i < argc; ++i) {
@@ -850,8 +851,12 @@ int main(int argc, char** argv) {
         } else if (a == "--hair-shadows") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m != "on" && m != "off") return bad("--hair-shadows: expects on or off");
-            opt.settings.hair_shadows = m == "on";
+            // As filiform-render's (apps/render_options.cpp): on and off are kept as older spellings.
+            if (m == "dom") opt.settings.hair_shadow_mode = HairShadowMode::dom;
+            else if (m == "binary") opt.settings.hair_shadow_mode = HairShadowMode::binary;
+            else if (m != "none" && m != "off" && m != "on")
+                return bad("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
+            opt.settings.hair_shadows = m != "none" && m != "off";
         } else if (a == "--no-hair") {
             opt.settings.hair = false;
         } else if (a == "--frames") {
