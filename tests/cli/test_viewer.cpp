@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -148,6 +149,20 @@ TEST_F(Viewer, SoakHoldsMemoryFlat) {
 }
 
 // A bad scene fails before any window opens: non-zero exit, one error line naming file and field.
+// The hair-shadow modes are spelled as filiform-render spells them; a bad one is one error line, exit 2.
+TEST_F(Viewer, HairShadowModesAsInFiliformRender) {
+    ViewerRun v = run("filiform-view", "scene.json --hair-shadows opaque --frames 1", false);
+    EXPECT_EQ(v.status, 2) << v.err;
+    EXPECT_NE(v.err.find("error: --hair-shadows: expects dom, binary or none, got \"opaque\""), std::string::npos)
+        << v.err;
+    EXPECT_EQ(std::count(v.err.begin(), v.err.end(), '\n'), 1) << v.err;
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
+    for (const char* mode : {"dom", "binary", "none"}) {
+        ViewerRun ok = run("filiform-view", std::string("scene.json --hair-shadows ") + mode + " --frames 1 -q", true);
+        EXPECT_EQ(ok.status, 0) << mode << ": " << ok.err;
+    }
+}
+
 TEST_F(Viewer, BadSceneFailsWithOneErrorLine) {
     std::ofstream(dir_ / "bad.json") << R"({"lights": [{"type": "spot", "cone_deg": 95}]})";
     ViewerRun v = run("filiform-view", "bad.json --frames 1 --screenshot view.png", false);
