@@ -48,7 +48,7 @@ Result<void> check_image_size(const vk::Context& ctx, uint32_t w, uint32_t h, co
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                    const RenderSettings& settings) {
     FF_TRY(rq, use_ray_query(ctx, settings));
-    FF_TRY(gpu, upload_scene(ctx, geometry, rq, settings.spatial_order && !std::getenv("FF_NO_SPATIAL")));
+    FF_TRY(gpu, upload_scene(ctx, geometry, rq, settings.spatial_order));
     return create(ctx, scene, std::make_shared<const GpuScene>(std::move(gpu)), settings);
 }
 
