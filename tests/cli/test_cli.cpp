@@ -1,11 +1,13 @@
 // Command-line tests: the real filiform-render binary on bad and good input.
 // A bad input must exit non-zero with exactly one stderr line containing "error" that names the file (where
 // there is one) and the offending field, and must leave nothing in the output folder: no image, no temporary.
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <cctype>
@@ -358,6 +360,32 @@ TEST_F(Cli, HairOverTheDeviceBudgetNamesTheEntry) {
     expect_rejected(scene(R"({"hair": [{"generator": "scalp", "count": 10},
                                        {"generator": "grass", "count": 1000000, "segments": 31}]})"),
                     {"scene.json: hair:", "points need", "hair[1] (grass), has 32000000"});
+}
+
+// Soak: `--frames 300` of a small scene, the shadow buffers remade every frame, peaks at the resident memory of
+// `--frames 30` (the children's rusage peak: the short run's after it, the larger of the two after the long
+// one); a leak of 30 KiB a frame would show as 8 MiB.
+TEST_F(Cli, ManyFramesHoldMemoryFlat) {
+    auto peak_kib = [] {
+        rusage u{};
+        getrusage(RUSAGE_CHILDREN, &u);
+        return long(u.ru_maxrss);
+    };
+    const std::string args =
+        " " + scene(R"({"camera": {"eye": [0, 0.2, 2], "target": [0, 0, 0], "width": 48, "height": 32},
+                       "lights": [{"type": "directional", "direction": [-0.5, -1, -0.3]}],
+                       "meshes": [{"shape": "sphere", "radius": 0.3, "subdivisions": 12}],
+                       "hair": [{"generator": "scalp", "count": 300, "segments": 6, "length": 0.3}]})") +
+        " -q --shadow-res 256 --shadow-cache off -o " + quoted(out() / "image.png");
+    ASSERT_EQ(run("--frames 30" + args).status, 0);
+    const long short_peak = peak_kib();
+    CliRun r = run("--frames 300" + args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const long long_peak = peak_kib();
+    EXPECT_LT(long_peak - short_peak, 8 * 1024) << "peak resident memory " << short_peak / 1024
+                                                << " MiB after 30 frames, " << long_peak / 1024 << " MiB after 300";
+    std::printf("[ soak     ] filiform-render peak resident memory: %ld MiB after 30 frames, %ld MiB after 300\n",
+                short_peak / 1024, long_peak / 1024);
 }
 
 // A --stats path that cannot be written is found before rendering, and no image is left behind.
