@@ -5,7 +5,7 @@ target_link_libraries(filiform-render PRIVATE ff_engine)
 # (Debian's libimgui.a carries the GLFW and Vulkan backends, and takes stb_truetype/stb_rect_pack from
 # Debian's libstb rather than embedding them, so that library is linked too).
 find_library(STB_LIBRARY stb REQUIRED)
-add_executable(filiform-view view_main.cpp)
+add_executable(filiform-view view_main.cpp render_options.cpp)
 target_include_directories(filiform-view PRIVATE ${IMGUI_INCLUDE_DIR})
 target_link_libraries(filiform-view PRIVATE ff_engine glfw ${IMGUI_LIBRARY} ${STB_LIBRARY})
 

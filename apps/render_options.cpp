@@ -62,6 +62,14 @@ bool parse_uint(const char* s, uint32_t& out) {
 
 }  // namespace
 
+bool set_hair_shadows(std::string_view m, RenderSettings& settings) {
+    if (m != "dom" && m != "binary" && m != "none" && m != "on" && m != "off") return false;
+    if (m == "dom") settings.hair_shadow_mode = HairShadowMode::dom;
+    if (m == "binary") settings.hair_shadow_mode = HairShadowMode::binary;
+    settings.hair_shadows = m != "none" && m != "off";
+    return true;
+}
+
 Result<RenderOptions> parse_render_options(std::span<const char* const> args) {
     RenderOptions o;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -131,11 +139,8 @@ Result<RenderOptions> parse_render_options(std::span<const char* const> args) {
         } else if (a == "--hair-shadows") {
             const char* v = value();
             std::string m = v ? v : "";
-            if (m == "dom") o.settings.hair_shadow_mode = HairShadowMode::dom;
-            else if (m == "binary") o.settings.hair_shadow_mode = HairShadowMode::binary;
-            else if (m != "none" && m != "off" && m != "on")
+            if (!set_hair_shadows(m, o.settings))
                 return fail("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
-            o.settings.hair_shadows = m != "none" && m != "off";
         } else if (a == "--dom-layers") {
             if (!uint_opt(o.settings.dom_layers)) return fail("--dom-layers: expects a positive integer");
         } else if (a == "--dom-spacing") {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "core/result.h"
 #include "render/settings.h"
@@ -24,6 +25,10 @@ struct RenderOptions {
 };
 
 extern const char* const render_usage;
+
+// Applies a --hair-shadows value, as both apps spell it: binary, dom or none (on and off are kept as older
+// spellings of binary and none). False, with `settings` untouched, for anything else.
+bool set_hair_shadows(std::string_view mode, RenderSettings& settings);
 
 // Parses the arguments after the program name. An error is one line that names the option and quotes (escaped,
 // shortened) any value it echoes: "--pcf: expects a positive integer", "unknown option \"--x\" (see --help)".

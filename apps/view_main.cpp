@@ -22,6 +22,7 @@
 
 #include "core/text.h"
 #include "io/image_io.h"
+#include "render_options.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
 #include "view/orbit_camera.h"
@@ -851,12 +852,8 @@ int main(int argc, char** argv) {
         } else if (a == "--hair-shadows") {
             const char* v = value();
             std::string m = v ? v : "";
-            // As filiform-render's (apps/render_options.cpp): on and off are kept as older spellings.
-            if (m == "dom") opt.settings.hair_shadow_mode = HairShadowMode::dom;
-            else if (m == "binary") opt.settings.hair_shadow_mode = HairShadowMode::binary;
-            else if (m != "none" && m != "off" && m != "on")
+            if (!set_hair_shadows(m, opt.settings))
                 return bad("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
-            opt.settings.hair_shadows = m != "none" && m != "off";
         } else if (a == "--no-hair") {
             opt.settings.hair = false;
         } else if (a == "--frames") {
