@@ -6,87 +6,34 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include <unistd.h>
 
 #include "core/text.h"
-#include "render_options.h"
+#include "command_line.h"
 #include "io/image_io.h"
+#include "render/frame_stats.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
 #include "vk/context.h"
 
 using namespace ff;
 
-static std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') o += '\\';
-        if (static_cast<unsigned char>(c) >= 0x20) o += c;
-    }
-    return o;
-}
-
-static std::string stats_json(const FrameStats& s) {
-    std::ostringstream f;
-    {
-        f << "{\n  \"device\": \"" << json_escape(s.device) << "\",\n  \"surface_path\": \"" << s.surface_path
-          << "\",\n  \"width\": " << s.width << ", \"height\": " << s.height << ",\n  \"passes_ms\": {";
-        for (size_t i = 0; i < s.passes.size(); ++i)
-            f << (i ? ", " : "") << "\"" << s.passes[i].first << "\": " << s.passes[i].second;
-        f << "},\n  \"gpu_ms\": " << s.gpu_ms << ", \"wall_ms\": " << s.wall_ms << ",\n  \"triangles\": " << s.triangles
-          << ", \"strands\": " << s.strands << ", \"segments\": " << s.segments << ",\n  \"fragments\": " << s.fragments
-          << ", \"depth_culled\": " << s.depth_culled << ", \"pool_overflow\": " << s.pool_overflow
-          << ", \"pixel_overflow\": " << s.pixel_overflow << ", \"max_list\": " << s.max_list << ",\n  \"bands\": "
-          << s.bands << ", \"retries\": " << s.retries << ", \"pool_bytes\": " << s.pool_bytes
-          << ",\n  \"visibility\": \"" << s.visibility << "\", \"visibility_bytes\": " << s.visibility_bytes
-          << ", \"tiles\": " << s.tiles << ", \"tile_entries\": " << s.tile_entries << ", \"tile_batches\": "
-          << s.tile_batches << ", \"pixels_done\": " << s.pixels_done << ", \"tiles_done\": " << s.tiles_done
-          << ", \"hidden\": " << s.hidden << ", \"entry_overflow\": " << s.entry_overflow << ", \"device_bytes\": " << s.device_bytes
-          << ", \"device_allocations\": " << s.device_allocations
-          << ",\n  \"lod\": {\"strands\": "
-          << s.lod_strands << ", \"culled\": " << s.lod_culled << ", \"thinned\": " << s.lod_thinned << ", \"segments\": "
-          << s.lod_segments << ", \"simplified\": " << s.lod_simplified << "}\n}\n";
-    }
-    return f.str();
-}
-
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
-// Per-pass medians over runs (counts are those of the last run; they do not change between frames).
-static FrameStats median_stats(const std::vector<FrameStats>& runs) {
-    FrameStats m = runs.back();
-    for (size_t p = 0; p < m.passes.size(); ++p) {
-        std::vector<double> v;
-        for (auto& r : runs)
-            if (p < r.passes.size()) v.push_back(r.passes[p].second);
-        m.passes[p].second = median(v);
-    }
-    std::vector<double> gpu, wall;
-    for (auto& r : runs) {
-        gpu.push_back(r.gpu_ms);
-        wall.push_back(r.wall_ms);
-    }
-    m.gpu_ms = median(gpu);
-    m.wall_ms = median(wall);
-    return m;
-}
-
 int main(int argc, char** argv) {
-    auto parsed_options = parse_render_options(std::span<const char* const>(argv + 1, size_t(argc > 0 ? argc - 1 : 0)));
+    auto parsed_options = parse_command_line(App::render, std::span<const char* const>(argv + 1, size_t(argc > 0 ? argc - 1 : 0)));
     if (!parsed_options) {
         std::fprintf(stderr, "filiform-render: error: %s\n", parsed_options.error().message.c_str());
         return 2;
     }
     if (parsed_options->help) {
-        std::fputs(render_usage, stdout);
+        std::fputs(usage(App::render).c_str(), stdout);
         return 0;
     }
-    auto& [scene_path, output, stats_path, settings, width, height, frames, quiet, validation, help] = *parsed_options;
+    const CommandLine& cl = *parsed_options;
+    const auto& [scene_path, settings, quiet, validation, frames, output, stats_path, width, height] =
+        std::tie(cl.scene_path, cl.settings, cl.quiet, cl.validation, cl.frames, cl.output, cl.stats_path, cl.width,
+                 cl.height);
     auto say = [&](const std::string& s) {
         if (!quiet) std::fprintf(stderr, "%s\n", s.c_str());
     };

@@ -22,7 +22,7 @@
 
 #include "core/text.h"
 #include "io/image_io.h"
-#include "render_options.h"
+#include "command_line.h"
 #include "render/renderer.h"
 #include "scene/scene_geometry.h"
 #include "view/orbit_camera.h"
@@ -32,27 +32,6 @@
 using namespace ff;
 
 namespace {
-
-const char* usage =
-    "usage: filiform-view [SCENE.json] [options]\n"
-    "  Shows a scene (the built-in default scene without a file) in a window; the scene file is\n"
-    "  reloaded when it changes on disk.\n"
-    "options:\n"
-    "  --surfaces MODE          rayquery | bvh | auto (default auto)\n"
-    "  --shadow-res N           shadow-buffer resolution (default 2048)\n"
-    "  --pcf K                  percentage-closer filter kernel, texels (default 3)\n"
-    "  --max-per-pixel K        hair fragments sorted exactly per pixel (default 32)\n"
-    "  --fragment-budget MIB    fragment node pool budget (default 256)\n"
-    "  --hair-shadows MODE      binary (hair an opaque occluder, default), dom (deep opacity maps) or none\n"
-    "  --no-hair                start with the strands hidden\n"
-    "  --validation             enable the Khronos validation layer (also FF_VALIDATION=1)\n"
-    "  -q, --quiet              print errors only\n"
-    "scripted mode (tests): renders N frames at the scene's camera and resolution, then exits\n"
-    "  --frames N               number of frames\n"
-    "  --screenshot FILE        write the last full-quality frame (.png or .exr)\n"
-    "  --orbit DEG              orbit DEG degrees in total over the frames\n"
-    "  --resize WxH             resize the window to WxH at frame N/2\n"
-    "  exit status: 0, 1 on an error, 3 if the validation layer reported anything\n";
 
 const char* keys_help =
     "mouse: left drag orbit, middle drag or shift+left drag pan, wheel zoom\n"
@@ -64,15 +43,6 @@ const char* keys_help =
     "? this help                     Esc quit\n";
 
 constexpr double quiet_seconds = 0.3;  // input-free time after which the full-quality frame is rendered
-
-bool parse_uint(const char* s, uint32_t& out) {
-    if (!s || !*s || s[0] == '-') return false;
-    char* end = nullptr;
-    unsigned long v = std::strtoul(s, &end, 10);
-    if (*end || v > 0xffffffffu) return false;
-    out = uint32_t(v);
-    return true;
-}
 
 double now_s() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -96,15 +66,7 @@ private:
     uint8_t table_[steps + 1];
 };
 
-struct Options {
-    std::string scene_path;
-    RenderSettings settings;
-    bool validation = false, quiet = false;
-    uint32_t frames = 0;  // > 0: scripted mode
-    std::string screenshot;
-    float orbit_deg = 0.0f;
-    uint32_t resize_w = 0, resize_h = 0;
-};
+using Options = CommandLine;  // the viewer reads scene_path, settings, quiet, validation and the scripted mode
 
 struct LoadedScene {
     Scene scene;
@@ -817,79 +779,18 @@ int Viewer::run_scripted() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    Options opt;
-    auto bad = [&](const std::string& msg) {
-        std::fprintf(stderr, "filiform-view: error: %s\n", msg.c_str());
+    auto parsed = parse_command_line(App::view, std::span<const char* const>(argv + 1, size_t(argc > 0 ? argc - 1 : 0)));
+    if (!parsed) {
+        std::fprintf(stderr, "filiform-view: error: %s\n", parsed.error().message.c_str());
         return 2;
-    };
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        auto uint_opt = [&](uint32_t& dst) { return parse_uint(value(), dst); };
-        if (a == "-h" || a == "--help" || a == "-?") {
-            std::fputs(usage, stdout);
-            std::fputs("keys:\n", stdout);
-            std::fputs(keys_help, stdout);
-            return 0;
-        } else if (a == "--surfaces") {
-            const char* v = value();
-            std::string m = v ? v : "";
-            if (m == "rayquery") opt.settings.surfaces = SurfacePath::rayquery;
-            else if (m == "bvh") opt.settings.surfaces = SurfacePath::bvh;
-            else if (m == "auto") opt.settings.surfaces = SurfacePath::automatic;
-            else return bad("--surfaces: expects rayquery, bvh or auto, got '" + m + "'");
-        } else if (a == "--shadow-res") {
-            if (!uint_opt(opt.settings.shadow_res) || opt.settings.shadow_res == 0)
-                return bad("--shadow-res: expects a positive integer");
-        } else if (a == "--pcf") {
-            if (!uint_opt(opt.settings.pcf)) return bad("--pcf: expects a positive integer");
-        } else if (a == "--max-per-pixel") {
-            if (!uint_opt(opt.settings.max_per_pixel)) return bad("--max-per-pixel: expects a positive integer");
-        } else if (a == "--fragment-budget") {
-            uint32_t mib;
-            if (!uint_opt(mib) || mib == 0) return bad("--fragment-budget: expects MiB, a positive integer");
-            opt.settings.fragment_budget = uint64_t(mib) << 20;
-        } else if (a == "--hair-shadows") {
-            const char* v = value();
-            std::string m = v ? v : "";
-            if (!set_hair_shadows(m, opt.settings))
-                return bad("--hair-shadows: expects dom, binary or none, got " + quote_value(m));
-        } else if (a == "--no-hair") {
-            opt.settings.hair = false;
-        } else if (a == "--frames") {
-            if (!uint_opt(opt.frames) || opt.frames == 0) return bad("--frames: expects a positive integer");
-        } else if (a == "--screenshot") {
-            const char* v = value();
-            if (!v) return bad("--screenshot: expects a file name");
-            opt.screenshot = v;
-        } else if (a == "--orbit") {
-            const char* v = value();
-            char* end = nullptr;
-            opt.orbit_deg = v ? std::strtof(v, &end) : 0.0f;
-            if (!v || *end || !std::isfinite(opt.orbit_deg)) return bad("--orbit: expects degrees");
-        } else if (a == "--resize") {
-            const char* v = value();
-            unsigned w = 0, h = 0;
-            char tail = 0;
-            if (!v || std::sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
-                return bad("--resize: expects WxH, e.g. 320x240");
-            opt.resize_w = w;
-            opt.resize_h = h;
-        } else if (a == "--validation") {
-            opt.validation = true;
-        } else if (a == "-q" || a == "--quiet") {
-            opt.quiet = true;
-        } else if (!a.empty() && a[0] == '-') {
-            return bad("unknown option '" + a + "' (see --help)");
-        } else if (opt.scene_path.empty()) {
-            opt.scene_path = a;
-        } else {
-            return bad("more than one scene file given ('" + opt.scene_path + "', '" + a + "')");
-        }
     }
-    if (!opt.screenshot.empty() && opt.frames == 0) opt.frames = 1;
-    if ((opt.orbit_deg != 0.0f || opt.resize_w) && opt.frames == 0)
-        return bad("--orbit and --resize are for scripted runs (with --frames N)");
+    if (parsed->help) {
+        std::fputs(usage(App::view).c_str(), stdout);
+        std::fputs("keys:\n", stdout);
+        std::fputs(keys_help, stdout);
+        return 0;
+    }
+    const CommandLine& opt = *parsed;
     auto error = [](const std::string& m) {
         std::fprintf(stderr, "filiform-view: error: %s\n", m.c_str());
         return 1;

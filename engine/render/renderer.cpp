@@ -6,20 +6,13 @@
 #include <map>
 
 #include "render/frame_constants.h"
+#include "render/options.h"
 
 namespace ff {
 
-Result<bool> Renderer::use_ray_query(const vk::Context& ctx, const RenderSettings& settings) {
-    switch (settings.surfaces) {
-        case SurfacePath::automatic: return ctx.has_ray_query;
-        case SurfacePath::bvh: return false;
-        case SurfacePath::rayquery:
-            if (!ctx.has_ray_query)
-                return fail("surfaces: rayquery requested, but " + ctx.device_name +
-                            " has no VK_KHR_ray_query + VK_KHR_acceleration_structure (use --surfaces bvh)");
-            return true;
-    }
-    return false;
+bool Renderer::use_ray_query(const vk::Context& ctx, const RenderSettings& settings) {
+    // validate() has refused rayquery on a device without it.
+    return settings.surfaces != SurfacePath::bvh && ctx.has_ray_query;
 }
 
 static_assert(FF_MAX_LIGHTS == max_lights, "the scene parser's light limit is the frame constants' light array");
@@ -47,8 +40,8 @@ Result<void> check_image_size(const vk::Context& ctx, uint32_t w, uint32_t h, co
 
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                    const RenderSettings& settings) {
-    FF_TRY(rq, use_ray_query(ctx, settings));
-    FF_TRY(gpu, upload_scene(ctx, geometry, rq, settings.spatial_order));
+    if (auto ok = validate(settings, ctx, uint32_t(scene.lights.size())); !ok) return std::unexpected(ok.error());
+    FF_TRY(gpu, upload_scene(ctx, geometry, use_ray_query(ctx, settings), settings.spatial_order));
     return create(ctx, scene, std::make_shared<const GpuScene>(std::move(gpu)), settings);
 }
 
@@ -64,20 +57,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     if (scene.lights.size() > FF_MAX_LIGHTS)
         return fail("lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
                     std::to_string(FF_MAX_LIGHTS) + " are supported");
-    if (settings.pcf < 1 || settings.pcf > 15) return fail("pcf: kernel size must be in 1..15");
-    if (settings.dom_pcf < 1 || settings.dom_pcf > 15) return fail("dom-pcf: kernel size must be in 1..15");
-    if (settings.surface_spp < 1 || settings.surface_spp > 32) return fail("spp: must be in 1..32 per axis");
-    if (settings.dom_layers < 1 || settings.dom_layers > FF_DOM_MAX_LAYERS)
-        return fail("dom-layers: must be in 1.." + std::to_string(FF_DOM_MAX_LAYERS));
-    if (settings.max_per_pixel < 1 || settings.max_per_pixel > 128)
-        return fail("max-per-pixel: must be in 1..128");
-    {
-        uint32_t n = uint32_t(std::lround(std::sqrt(double(settings.raytrace_spp))));
-        if (settings.raytrace_spp < 1 || settings.raytrace_spp > 1024 || n * n != settings.raytrace_spp)
-            return fail("spp: the reference takes a square number of samples per pixel (1, 4, 9, 16, ... 1024), got " +
-                        std::to_string(settings.raytrace_spp));
-    }
-    FF_TRY(rq, use_ray_query(ctx, settings));
+    if (auto ok = validate(settings, ctx, uint32_t(scene.lights.size())); !ok) return std::unexpected(ok.error());
+    const bool rq = use_ray_query(ctx, settings);
     if (rq && !gpu->has_tlas) return fail("surfaces: the scene was uploaded without ray-query structures");
     r->gpu_ = std::move(gpu);
     const bool dom = settings.hair_shadow_mode == HairShadowMode::dom;
@@ -95,7 +76,6 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     }
     if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
     if (settings.lod) {
-        if (!(settings.lod_px > 0.0f) || settings.lod_px > 64.0f) return fail("lod-px: must be in (0, 64]");
         FF_TRY(lod, LodPass::create(ctx, *r->gpu_));
         r->lod_ = std::move(lod);
     }

@@ -26,14 +26,15 @@ Result<void> check_image_size(const vk::Context& ctx, uint32_t width, uint32_t h
 
 class Renderer {
 public:
+    // Settings are checked first (validate(), render/options.h): an error names the option.
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
                                                     const RenderSettings& settings);
     // Shares an uploaded scene between renderers (the viewer keeps a full and a preview resolution).
     // The scene must have been uploaded with ray-query structures if settings ask for them.
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, const Scene& scene,
                                                     std::shared_ptr<const GpuScene> gpu, const RenderSettings& settings);
-    // Which surface path settings select on this device (an error if rayquery is asked for and missing).
-    static Result<bool> use_ray_query(const vk::Context& ctx, const RenderSettings& settings);
+    // Whether settings that passed validate() select ray queries on this device.
+    static bool use_ray_query(const vk::Context& ctx, const RenderSettings& settings);
     // Renders one frame and reads it back. `progress` (done, total) reports long reference renders.
     Result<FrameImage> render(FrameStats* stats = nullptr,
                               const std::function<void(uint32_t, uint32_t)>& progress = {});

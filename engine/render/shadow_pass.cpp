@@ -14,19 +14,12 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
     p.res = res;
     p.hair_res = hair_res;
     p.lights = lights;
-    uint32_t limit = ctx.properties.limits.maxImageDimension2D;
-    if (res < 16 || res > limit)
-        return fail("shadow_res: " + std::to_string(res) + " is outside 16.." + std::to_string(limit) +
-                    " (the device's largest image)");
-    if (hair_res < 16 || hair_res > 16384)
-        return fail("dom-res: " + std::to_string(hair_res) + " is outside 16..16384");
-    if (dom_layers == 0 && hair_res != res) return fail("dom-res: the binary composite needs the hair map at shadow_res");
-    uint64_t bytes = uint64_t(res) * res * std::max(lights, 1u) * sizeof(float);
-    uint64_t range = ctx.properties.limits.maxStorageBufferRange;
-    if (bytes > range)
-        return fail("shadow_res: " + std::to_string(lights) + " light(s) at " + std::to_string(res) + "^2 need " +
-                    std::to_string(bytes >> 20) + " MiB per shadow buffer, over the device's storage buffer limit of " +
-                    std::to_string(range >> 20) + " MiB; lower --shadow-res");
+    // validate() (render/options.h) has checked the sizes against the device.
+    FF_CHECK(res >= 16 && res <= ctx.properties.limits.maxImageDimension2D && hair_res >= 16);
+    FF_CHECK_MSG(dom_layers > 0 || hair_res == res, "the binary composite needs the hair map at shadow_res");
+    const uint64_t bytes = uint64_t(res) * res * std::max(lights, 1u) * sizeof(float);
+    const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    FF_CHECK(bytes <= range);
     FF_TRY(mesh, vk::Buffer::create(ctx, bytes, 0, vk::Memory::gpu, "hairless shadow"));
     // The binary composite's hair map is at shadow_res (checked above). With deep opacity maps the
     // nearest hair depths are in their records: a placeholder keeps the binding valid.
@@ -39,11 +32,7 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
     // Deep opacity maps: without them a minimal placeholder keeps the bindings valid.
     p.dom_layers = dom_layers;
     uint64_t dom_bytes = dom_layers ? hair_bytes * FF_DOM_RECORD(dom_layers) : 16;
-    if (dom_bytes > range)
-        return fail("dom-layers: " + std::to_string(dom_layers) + " deep-opacity layers for " + std::to_string(lights) +
-                    " light(s) at " + std::to_string(hair_res) + "^2 need " + std::to_string(dom_bytes >> 20) +
-                    " MiB, over the device's storage buffer limit of " + std::to_string(range >> 20) +
-                    " MiB; lower --dom-res or --dom-layers");
+    FF_CHECK(dom_bytes <= range);
     FF_TRY(dom, vk::Buffer::create(ctx, dom_bytes, 0, vk::Memory::gpu, "deep opacity"));
     p.opacity = std::move(dom);
     FF_TRY(img, vk::Image::create(ctx, res, res, VK_FORMAT_D32_SFLOAT,

@@ -19,10 +19,10 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.max_bands = max_bands;
     uint64_t range = ctx.properties.limits.maxStorageBufferRange;
     uint64_t pool = std::min<uint64_t>(budget_bytes, range) / sizeof(gpu::GpuFragment) * sizeof(gpu::GpuFragment);
-    if (pool < sizeof(gpu::GpuFragment) * 1024) return fail("fragment budget: at least 16 KiB is needed");
+    FF_CHECK_MSG(pool >= sizeof(gpu::GpuFragment) * 1024, "validate() keeps the fragment budget >= 32 KiB");
     p.capacity = uint32_t(std::min<uint64_t>(pool / sizeof(gpu::GpuFragment), 0xfffffff0u));
     uint64_t head_bytes = uint64_t(width) * height * sizeof(uint32_t);
-    if (head_bytes > range) return fail("resolution: the per-pixel list heads exceed the device's storage buffer limit");
+    FF_CHECK_MSG(head_bytes <= range, "check_image_size() keeps 16 bytes per pixel within one buffer");
     FF_TRY(h, vk::Buffer::create(ctx, head_bytes, 0, vk::Memory::gpu, "fragment list heads"));
     FF_TRY(n, vk::Buffer::create(ctx, pool, 0, vk::Memory::gpu, "fragment node pool"));
     FF_TRY(s, vk::Buffer::create(ctx, uint64_t(max_bands) * FF_STAT_COUNT * sizeof(uint32_t), 0, vk::Memory::host,

@@ -20,7 +20,7 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
     p.budget_entries = std::min<uint64_t>(budget_bytes, range) / sizeof(glm::uvec2);
     p.budget_entries = std::min<uint64_t>(p.budget_entries, 0xfffffff0u);
-    if (p.budget_entries < 4096) return fail("fragment budget: at least 32 KiB is needed for the tile entries");
+    FF_CHECK_MSG(p.budget_entries >= 4096, "validate() keeps the fragment budget >= 32 KiB");
     const uint64_t tiles = uint64_t(p.tiles_x) * p.tiles_y;
     FF_TRY(c, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry counts"));
     FF_TRY(o, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry offsets"));

@@ -153,7 +153,7 @@ TEST_F(Viewer, SoakHoldsMemoryFlat) {
 TEST_F(Viewer, HairShadowModesAsInFiliformRender) {
     ViewerRun v = run("filiform-view", "scene.json --hair-shadows opaque --frames 1", false);
     EXPECT_EQ(v.status, 2) << v.err;
-    EXPECT_NE(v.err.find("error: --hair-shadows: expects dom, binary or none, got \"opaque\""), std::string::npos)
+    EXPECT_NE(v.err.find("error: --hair-shadows: expects binary, dom or none, got \"opaque\""), std::string::npos)
         << v.err;
     EXPECT_EQ(std::count(v.err.begin(), v.err.end(), '\n'), 1) << v.err;
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";

@@ -65,6 +65,6 @@ foreach(target fuzz_hair fuzz_tfx fuzz_scene fuzz_gltf fuzz_options)
   target_link_options(${target} PRIVATE ${FF_FUZZ_LINK_FLAGS})
 endforeach()
 
-# filiform-render's option parser (apps/render_options.cpp): header-only engine types apart from core/text.h.
-target_sources(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps/render_options.cpp)
-target_include_directories(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+# The apps' option parser (apps/command_line.cpp) and the settings' table (engine/render/options.cpp): no device.
+target_sources(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps/command_line.cpp ${FF_SRC}/render/options.cpp)
+target_include_directories(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps ${CMAKE_SOURCE_DIR}/shaders/include)

@@ -1,4 +1,4 @@
-// filiform-render's option parser: parse_render_options on an argument list cut from arbitrary bytes (NUL
+// The apps' option parser: parse_command_line, for both apps, on an argument list cut from arbitrary bytes (NUL
 // separates arguments, as in argv). An error must be one clean line; accepted options must be in range
 // (what the parser promises the renderer).
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fuzz_support.h"
-#include "render_options.h"
+#include "command_line.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::vector<std::string> args(1);
@@ -17,11 +17,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     std::vector<const char*> argv;
     for (const std::string& a : args) argv.push_back(a.c_str());
-    auto parsed = ff::parse_render_options(argv);
+    // The first byte picks the app, so that one corpus covers both.
+    const ff::App app = size > 0 && (data[0] & 1) ? ff::App::view : ff::App::render;
+    auto parsed = ff::parse_command_line(app, argv);
     if (!ff_fuzz::accepted(parsed)) return 0;
-    const ff::RenderOptions& o = *parsed;
+    const ff::CommandLine& o = *parsed;
     if (o.help) return 0;
-    ff_fuzz::check(!o.output.empty() && o.frames > 0);
+    ff_fuzz::check(!o.output.empty() && (app == ff::App::view || o.frames > 0));
+    // What the parser accepts, validate() accepts as far as it can tell without a device.
+    ff_fuzz::check(ff::check_setting_ranges(o.settings).has_value());
     ff_fuzz::check(!o.width || *o.width > 0);
     ff_fuzz::check(!o.height || *o.height > 0);
     ff_fuzz::check(o.settings.fragment_budget > 0);
