@@ -30,3 +30,4 @@ file(GLOB FF_SHADER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.comp)
 ff_compile_shaders(FF_SPV ${FF_SHADER_SOURCES})
 add_custom_target(ff_shaders ALL DEPENDS ${FF_SPV})
+set_property(GLOBAL PROPERTY FF_SPV_FILES ${FF_SPV})

@@ -9,15 +9,15 @@
 #include "frame.glsl"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // the camera's draw list
-layout(set = 0, binding = 4, std430) readonly buffer StrandMat { uint strand_material[]; };
-layout(set = 0, binding = 5, std430) readonly buffer Materials { GpuHairMaterial materials[]; };
-layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
-layout(set = 0, binding = 7, std430) readonly buffer Opacity { uint dom[]; };
-layout(set = 0, binding = 8, std430) writeonly buffer Intensity { vec4 intensity[]; };
-layout(push_constant) uniform Push { uint segment_count; } pc;
+layout(set = 0, binding = FF_B_SHADE_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_SHADE_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = FF_B_SHADE_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // the camera's draw list
+layout(set = 0, binding = FF_B_SHADE_STRAND_MAT, std430) readonly buffer StrandMat { uint strand_material[]; };
+layout(set = 0, binding = FF_B_SHADE_MATERIALS, std430) readonly buffer Materials { GpuHairMaterial materials[]; };
+layout(set = 0, binding = FF_B_SHADE_SHADOW, std430) readonly buffer Shadow { float shadow_map[]; };
+layout(set = 0, binding = FF_B_SHADE_OPACITY, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = FF_B_SHADE_INTENSITY, std430) writeonly buffer Intensity { vec4 intensity[]; };
+layout(push_constant) uniform PushBlock { GpuShadePush pc; };  // ff_shared.h
 
 float shadow_texel(uint i) { return shadow_map[i]; }
 uint dom_word(uint i) { return dom[i]; }

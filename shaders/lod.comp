@@ -17,16 +17,13 @@
 #include "camera.glsl"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer StrandSegs { uvec2 strand_segments[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Segments { uvec2 segments[]; };
-layout(set = 0, binding = 4, std430) writeonly buffer Draw { GpuDrawSegment draw[]; };
-layout(set = 0, binding = 5, std430) writeonly buffer DrawStrands { uvec2 draw_strands[]; };
-layout(set = 0, binding = 6, std430) buffer Counters { uint counters[]; };
-layout(push_constant) uniform Push {
-    uint strand_count;
-    float lod_px;      // the screen-space error setting, pixels
-} pc;
+layout(set = 0, binding = FF_B_LOD_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_LOD_STRAND_SEGS, std430) readonly buffer StrandSegs { uvec2 strand_segments[]; };
+layout(set = 0, binding = FF_B_LOD_SEGMENTS, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = FF_B_LOD_DRAW, std430) writeonly buffer Draw { GpuDrawSegment draw[]; };
+layout(set = 0, binding = FF_B_LOD_DRAW_STRANDS, std430) writeonly buffer DrawStrands { uvec2 draw_strands[]; };
+layout(set = 0, binding = FF_B_LOD_COUNTERS, std430) buffer Counters { uint counters[]; };
+layout(push_constant) uniform PushBlock { GpuLodPush pc; };  // ff_shared.h
 
 #include "thinning.glsl"
 

@@ -12,24 +12,19 @@
 #include "camera.glsl"
 
 layout(local_size_x = FF_TILE_X, local_size_y = FF_TILE_Y) in;
-layout(set = 0, binding = 1, std430) readonly buffer TriPos { vec4 tri_pos[]; };
-layout(set = 0, binding = 2, std430) readonly buffer TriNrm { vec4 tri_nrm[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Materials { GpuMeshMaterial materials[]; };
-layout(set = 0, binding = 4, std430) readonly buffer Nodes { GpuBvhNode bvh_nodes[]; };
-layout(set = 0, binding = 5, std430) readonly buffer Prims { uint bvh_prims[]; };
-layout(set = 0, binding = 6, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 7, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 8, std430) readonly buffer Segments { uvec2 segments[]; };
-layout(set = 0, binding = 9, std430) readonly buffer StrandMat { uint strand_material[]; };
-layout(set = 0, binding = 10, std430) readonly buffer HairMaterials { GpuHairMaterial hair_materials[]; };
-layout(set = 0, binding = 11, std430) buffer Accum { vec4 accum[]; };
-layout(set = 0, binding = 12, std430) buffer Depth { float accum_depth[]; };
-layout(push_constant) uniform Push {
-    uint triangle_count;  // prims below are triangles, the rest segments (prim - triangle_count)
-    uint n;               // samples per pixel per axis
-    uint row0;            // first sample row of this dispatch
-    uint rows;            // sample rows in this dispatch
-} pc;
+layout(set = 0, binding = FF_B_RT_TRI_POS, std430) readonly buffer TriPos { vec4 tri_pos[]; };
+layout(set = 0, binding = FF_B_RT_TRI_NRM, std430) readonly buffer TriNrm { vec4 tri_nrm[]; };
+layout(set = 0, binding = FF_B_RT_MATERIALS, std430) readonly buffer Materials { GpuMeshMaterial materials[]; };
+layout(set = 0, binding = FF_B_RT_NODES, std430) readonly buffer Nodes { GpuBvhNode bvh_nodes[]; };
+layout(set = 0, binding = FF_B_RT_PRIMS, std430) readonly buffer Prims { uint bvh_prims[]; };
+layout(set = 0, binding = FF_B_RT_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_RT_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = FF_B_RT_SEGMENTS, std430) readonly buffer Segments { uvec2 segments[]; };
+layout(set = 0, binding = FF_B_RT_STRAND_MAT, std430) readonly buffer StrandMat { uint strand_material[]; };
+layout(set = 0, binding = FF_B_RT_HAIR_MATERIALS, std430) readonly buffer HairMaterials { GpuHairMaterial hair_materials[]; };
+layout(set = 0, binding = FF_B_RT_ACCUM, std430) buffer Accum { vec4 accum[]; };
+layout(set = 0, binding = FF_B_RT_DEPTH, std430) buffer Depth { float accum_depth[]; };
+layout(push_constant) uniform PushBlock { GpuRaytracePush pc; };  // ff_shared.h
 
 #include "intersect.glsl"
 #include "kajiya_kay.glsl"

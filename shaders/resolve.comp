@@ -16,20 +16,14 @@
 layout(constant_id = 0) const uint K = 32;
 
 layout(local_size_x = FF_TILE_X, local_size_y = FF_TILE_Y) in;
-layout(set = 0, binding = 1, std430) readonly buffer SurfColor { vec4 surface_color[]; };
-layout(set = 0, binding = 2, std430) readonly buffer SurfDepth { float surface_depth[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Heads { uint heads[]; };
-layout(set = 0, binding = 4, std430) readonly buffer Nodes { GpuFragment nodes[]; };
-layout(set = 0, binding = 5, std430) writeonly buffer OutColor { vec4 out_color[]; };
-layout(set = 0, binding = 6, std430) writeonly buffer OutDepth { float out_depth[]; };
-layout(set = 0, binding = 7, std430) buffer Stats { uint stats[]; };
-layout(push_constant) uniform Push {
-    uint band_y0;
-    uint band_y1;
-    uint capacity;  // node pool size: a list longer than that is corrupt, stop walking it
-    uint stats_offset;
-    uint method;  // FF_HAIR_*
-} pc;
+layout(set = 0, binding = FF_B_RESOLVE_SURF_COLOR, std430) readonly buffer SurfColor { vec4 surface_color[]; };
+layout(set = 0, binding = FF_B_RESOLVE_SURF_DEPTH, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = FF_B_RESOLVE_HEADS, std430) readonly buffer Heads { uint heads[]; };
+layout(set = 0, binding = FF_B_RESOLVE_NODES, std430) readonly buffer Nodes { GpuFragment nodes[]; };
+layout(set = 0, binding = FF_B_RESOLVE_OUT_COLOR, std430) writeonly buffer OutColor { vec4 out_color[]; };
+layout(set = 0, binding = FF_B_RESOLVE_OUT_DEPTH, std430) writeonly buffer OutDepth { float out_depth[]; };
+layout(set = 0, binding = FF_B_RESOLVE_STATS, std430) buffer Stats { uint stats[]; };
+layout(push_constant) uniform PushBlock { GpuResolvePush pc; };  // ff_shared.h
 
 void main() {
     uvec2 px = gl_GlobalInvocationID.xy;

@@ -8,15 +8,11 @@
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 0, std430) readonly buffer Mesh { float mesh_depth[]; };
-layout(set = 0, binding = 1, std430) readonly buffer Hair { uint hair_depth[]; };
-layout(set = 0, binding = 2, std430) writeonly buffer Composite { float composite[]; };
-layout(set = 0, binding = 3, std430) buffer Opacity { uint dom[]; };
-layout(push_constant) uniform Push {
-    uint count;   // texels of all lights
-    uint mode;    // FF_HAIR_SHADOWS_BINARY or FF_HAIR_SHADOWS_DOM
-    uint layers;  // deep-opacity layers per light
-} pc;
+layout(set = 0, binding = FF_B_COMPOSITE_MESH, std430) readonly buffer Mesh { float mesh_depth[]; };
+layout(set = 0, binding = FF_B_COMPOSITE_HAIR, std430) readonly buffer Hair { uint hair_depth[]; };
+layout(set = 0, binding = FF_B_COMPOSITE_COMPOSITE, std430) writeonly buffer Composite { float composite[]; };
+layout(set = 0, binding = FF_B_COMPOSITE_OPACITY, std430) buffer Opacity { uint dom[]; };
+layout(push_constant) uniform PushBlock { GpuCompositePush pc; };  // ff_shared.h
 void main() {
     for (uint i = gl_GlobalInvocationID.x; i < pc.count; i += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
         if (pc.mode != FF_HAIR_SHADOWS_DOM) {

@@ -16,19 +16,13 @@
 #include "ff_shared.h"
 #include "frame.glsl"
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this light's draw list
-layout(set = 0, binding = 3, std430) buffer Hair { uint hair_depth[]; };
-layout(set = 0, binding = 4, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 5, std430) buffer Opacity { uint dom[]; };
-layout(set = 0, binding = 6, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };  // per strand: (first, count) in the draw list
-layout(push_constant) uniform Push {
-    uint light;
-    uint strand_count;
-    uint mode;
-    uint res;  // the hair maps' resolution (GpuLight.shadow.w)
-    float thin_px;  // > 0: stochastic thinning below this width, texels (deep opacity with level of detail)
-} pc;
+layout(set = 0, binding = FF_B_SHADOW_HAIR_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_SHADOW_HAIR_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this light's draw list
+layout(set = 0, binding = FF_B_SHADOW_HAIR_HAIR, std430) buffer Hair { uint hair_depth[]; };
+layout(set = 0, binding = FF_B_SHADOW_HAIR_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = FF_B_SHADOW_HAIR_OPACITY, std430) buffer Opacity { uint dom[]; };
+layout(set = 0, binding = FF_B_SHADOW_HAIR_STRAND_SEGMENTS, std430) readonly buffer StrandSegments { uvec2 strand_segments[]; };  // per strand: (first, count) in the draw list
+layout(push_constant) uniform PushBlock { GpuShadowHairPush pc; };  // ff_shared.h
 
 float shadow_texel(uint i) { return 0.0; }
 #include "shadow.glsl"

@@ -5,8 +5,8 @@
 #include "ff_shared.h"
 #include "frame.glsl"
 
-layout(set = 0, binding = 1, std430) readonly buffer TriPos { vec4 tri_pos[]; };
-layout(push_constant) uniform Push { uint light; } pc;
+layout(set = 0, binding = FF_B_SHADOW_MESH_TRI_POS, std430) readonly buffer TriPos { vec4 tri_pos[]; };
+layout(push_constant) uniform PushBlock { GpuShadowMeshPush pc; };  // ff_shared.h
 layout(location = 0) out float v_depth;
 
 void main() {

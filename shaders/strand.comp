@@ -14,22 +14,15 @@
 #include "coverage.glsl"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this view's draw list
-layout(set = 0, binding = 4, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
-layout(set = 0, binding = 5, std430) readonly buffer SurfDepth { float surface_depth[]; };
-layout(set = 0, binding = 6, std430) buffer Heads { uint heads[]; };
-layout(set = 0, binding = 7, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
-layout(set = 0, binding = 8, std430) buffer Stats { uint stats[]; };
-layout(push_constant) uniform Push {
-    uint segment_count;
-    uint band_y0;
-    uint band_y1;
-    uint capacity;
-    uint stats_offset;  // this band's FF_STAT_COUNT counters
-    uint method;        // FF_HAIR_*
-} pc;
+layout(set = 0, binding = FF_B_STRAND_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_STRAND_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = FF_B_STRAND_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };  // this view's draw list
+layout(set = 0, binding = FF_B_STRAND_INTENSITY, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
+layout(set = 0, binding = FF_B_STRAND_SURF_DEPTH, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = FF_B_STRAND_HEADS, std430) buffer Heads { uint heads[]; };
+layout(set = 0, binding = FF_B_STRAND_NODES, std430) writeonly buffer Nodes { GpuFragment nodes[]; };
+layout(set = 0, binding = FF_B_STRAND_STATS, std430) buffer Stats { uint stats[]; };
+layout(push_constant) uniform PushBlock { GpuStrandPush pc; };  // ff_shared.h
 
 #include "strand_geometry.glsl"
 

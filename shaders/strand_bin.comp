@@ -15,11 +15,11 @@
 #include "coverage.glsl"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
-layout(set = 0, binding = 3, std430) buffer Cursor { uint cursor[]; };  // counts (COUNT) or next slots (WRITE)
-layout(set = 0, binding = 4, std430) writeonly buffer Entries { uvec2 entries[]; };
-layout(set = 0, binding = 5, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = FF_B_BINNING_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_BINNING_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
+layout(set = 0, binding = FF_B_BINNING_CURSOR, std430) buffer Cursor { uint cursor[]; };  // counts (COUNT) or next slots (WRITE)
+layout(set = 0, binding = FF_B_BINNING_ENTRIES, std430) writeonly buffer Entries { uvec2 entries[]; };
+layout(set = 0, binding = FF_B_BINNING_STATS, std430) buffer Stats { uint stats[]; };
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 #include "strand_geometry.glsl"

@@ -7,11 +7,11 @@
 #include "ff_shared.h"
 
 layout(local_size_x = FF_SCAN_GROUP) in;
-layout(set = 0, binding = 0, std430) readonly buffer Counts { uint counts[]; };
-layout(set = 0, binding = 1, std430) writeonly buffer Offsets { uint offsets[]; };
-layout(set = 0, binding = 2, std430) writeonly buffer Cursor { uint cursor[]; };
-layout(set = 0, binding = 3, std430) writeonly buffer RowEnds { uint row_ends[]; };
-layout(set = 0, binding = 4, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = FF_B_SCAN_COUNTS, std430) readonly buffer Counts { uint counts[]; };
+layout(set = 0, binding = FF_B_SCAN_OFFSETS, std430) writeonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = FF_B_SCAN_CURSOR, std430) writeonly buffer Cursor { uint cursor[]; };
+layout(set = 0, binding = FF_B_SCAN_ROW_ENDS, std430) writeonly buffer RowEnds { uint row_ends[]; };
+layout(set = 0, binding = FF_B_SCAN_STATS, std430) buffer Stats { uint stats[]; };
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 shared uint partial[FF_SCAN_GROUP];

@@ -8,9 +8,9 @@
 #include "ff_shared.h"
 
 layout(local_size_x = FF_LINEAR_GROUP) in;
-layout(set = 0, binding = 0, std430) readonly buffer Counts { uint counts[]; };
-layout(set = 0, binding = 1, std430) readonly buffer Offsets { uint offsets[]; };
-layout(set = 0, binding = 2, std430) buffer Entries { uvec2 entries[]; };
+layout(set = 0, binding = FF_B_SORT_COUNTS, std430) readonly buffer Counts { uint counts[]; };
+layout(set = 0, binding = FF_B_SORT_OFFSETS, std430) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = FF_B_SORT_ENTRIES, std430) buffer Entries { uvec2 entries[]; };
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 bool after(uvec2 a, uvec2 b) { return a.x > b.x || (a.x == b.x && a.y > b.y); }

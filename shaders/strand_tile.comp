@@ -37,18 +37,18 @@
 #include "coverage_mask.glsl"
 
 layout(local_size_x = FF_STRAND_TILE * FF_STRAND_TILE) in;
-layout(set = 0, binding = 1, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Colors { vec4 colors[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
-layout(set = 0, binding = 4, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
-layout(set = 0, binding = 5, std430) readonly buffer SurfColor { vec4 surface_color[]; };
-layout(set = 0, binding = 6, std430) readonly buffer SurfDepth { float surface_depth[]; };
-layout(set = 0, binding = 7, std430) readonly buffer Counts { uint counts[]; };
-layout(set = 0, binding = 8, std430) readonly buffer Offsets { uint offsets[]; };
-layout(set = 0, binding = 9, std430) readonly buffer Entries { uvec2 entries[]; };  // sorted (strand_sort.comp)
-layout(set = 0, binding = 10, std430) writeonly buffer OutColor { vec4 out_color[]; };
-layout(set = 0, binding = 11, std430) writeonly buffer OutDepth { float out_depth[]; };
-layout(set = 0, binding = 12, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = FF_B_TILE_POINTS, std430) readonly buffer Points { vec4 points[]; };
+layout(set = 0, binding = FF_B_TILE_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
+layout(set = 0, binding = FF_B_TILE_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
+layout(set = 0, binding = FF_B_TILE_INTENSITY, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
+layout(set = 0, binding = FF_B_TILE_SURF_COLOR, std430) readonly buffer SurfColor { vec4 surface_color[]; };
+layout(set = 0, binding = FF_B_TILE_SURF_DEPTH, std430) readonly buffer SurfDepth { float surface_depth[]; };
+layout(set = 0, binding = FF_B_TILE_COUNTS, std430) readonly buffer Counts { uint counts[]; };
+layout(set = 0, binding = FF_B_TILE_OFFSETS, std430) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = FF_B_TILE_ENTRIES, std430) readonly buffer Entries { uvec2 entries[]; };  // sorted (strand_sort.comp)
+layout(set = 0, binding = FF_B_TILE_OUT_COLOR, std430) writeonly buffer OutColor { vec4 out_color[]; };
+layout(set = 0, binding = FF_B_TILE_OUT_DEPTH, std430) writeonly buffer OutDepth { float out_depth[]; };
+layout(set = 0, binding = FF_B_TILE_STATS, std430) buffer Stats { uint stats[]; };
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 #include "strand_geometry.glsl"

@@ -9,15 +9,15 @@
 
 layout(local_size_x = FF_TILE_X, local_size_y = FF_TILE_Y) in;
 
-layout(set = 0, binding = 1, std430) readonly buffer TriPos { vec4 tri_pos[]; };
-layout(set = 0, binding = 2, std430) readonly buffer TriNrm { vec4 tri_nrm[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Materials { GpuMeshMaterial materials[]; };
-layout(set = 0, binding = 4, std430) readonly buffer Nodes { GpuBvhNode bvh_nodes[]; };
-layout(set = 0, binding = 5, std430) readonly buffer Prims { uint bvh_prims[]; };
-layout(set = 0, binding = 6, std430) readonly buffer Shadow { float shadow_map[]; };
-layout(set = 0, binding = 7, std430) writeonly buffer OutColor { vec4 out_color[]; };
-layout(set = 0, binding = 8, std430) writeonly buffer OutDepth { float out_depth[]; };
-layout(set = 0, binding = 9, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = FF_B_SURFACE_TRI_POS, std430) readonly buffer TriPos { vec4 tri_pos[]; };
+layout(set = 0, binding = FF_B_SURFACE_TRI_NRM, std430) readonly buffer TriNrm { vec4 tri_nrm[]; };
+layout(set = 0, binding = FF_B_SURFACE_MATERIALS, std430) readonly buffer Materials { GpuMeshMaterial materials[]; };
+layout(set = 0, binding = FF_B_SURFACE_NODES, std430) readonly buffer Nodes { GpuBvhNode bvh_nodes[]; };
+layout(set = 0, binding = FF_B_SURFACE_PRIMS, std430) readonly buffer Prims { uint bvh_prims[]; };
+layout(set = 0, binding = FF_B_SURFACE_SHADOW, std430) readonly buffer Shadow { float shadow_map[]; };
+layout(set = 0, binding = FF_B_SURFACE_OUT_COLOR, std430) writeonly buffer OutColor { vec4 out_color[]; };
+layout(set = 0, binding = FF_B_SURFACE_OUT_DEPTH, std430) writeonly buffer OutDepth { float out_depth[]; };
+layout(set = 0, binding = FF_B_SURFACE_OPACITY, std430) readonly buffer Opacity { uint dom[]; };
 
 float shadow_texel(uint i) { return shadow_map[i]; }
 uint dom_word(uint i) { return dom[i]; }
@@ -27,7 +27,7 @@ uint dom_word(uint i) { return dom[i]; }
 
 #ifdef FF_RAYQUERY
 #extension GL_EXT_ray_query : require
-layout(set = 0, binding = 10) uniform accelerationStructureEXT tlas;
+layout(set = 0, binding = FF_B_SURFACE_TLAS) uniform accelerationStructureEXT tlas;
 
 Hit trace(vec3 o, vec3 d) {
     rayQueryEXT q;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ff_shared.h"
+#include "render/shader_interfaces.h"
 
 namespace ff {
 
@@ -21,9 +22,7 @@ Result<LodPass> LodPass::create(vk::Context& ctx, const GpuScene& scene) {
     p.list_.counts = std::move(counts);
     p.list_.capacity_segments = scene.segment_count;
     p.list_.capacity_strands = scene.drawn_strand_count;
-    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 6; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    FF_TRY(pipe, vk::Pipeline::compute(ctx, "lod.comp", types, 2 * sizeof(uint32_t)));
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, shaders::lod));
     p.pipeline_ = std::move(pipe);
     return p;
 }
@@ -33,13 +32,12 @@ void LodPass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScen
     vkCmdFillBuffer(cmd, l.counts.handle, 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cmd);  // counters cleared before the appends
     if (scene.drawn_strand_count > 0) {
-        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.full.strands}, {&scene.segments}, {&l.segments},
-                             {&l.strands}, {&l.counts}});
-        struct {
-            uint32_t strands;
-            float lod_px;
-        } push{scene.drawn_strand_count, lod_px};
-        pipeline_.push(cmd, push);
+        using vk::at;
+        pipeline_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_LOD_POINTS, &scene.points),
+                             at(FF_B_LOD_STRAND_SEGS, &scene.full.strands), at(FF_B_LOD_SEGMENTS, &scene.segments),
+                             at(FF_B_LOD_DRAW, &l.segments), at(FF_B_LOD_DRAW_STRANDS, &l.strands),
+                             at(FF_B_LOD_COUNTERS, &l.counts)});
+        pipeline_.push(cmd, gpu::GpuLodPush{scene.drawn_strand_count, lod_px});
         vkCmdDispatch(cmd, std::min<uint32_t>((scene.drawn_strand_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u),
                       1, 1);
     }

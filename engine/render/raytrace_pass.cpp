@@ -6,6 +6,7 @@
 
 #include "accel/bvh.h"
 #include "ff_shared.h"
+#include "render/shader_interfaces.h"
 
 namespace ff {
 
@@ -37,9 +38,7 @@ Result<RaytracePass> RaytracePass::create(vk::Context& ctx, const GpuScene& scen
     FF_TRY(dep, vk::Buffer::create(ctx, px * 4, 0, vk::Memory::gpu, "reference depth"));
     p.accum = std::move(acc);
     p.depth = std::move(dep);
-    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 12; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    FF_TRY(pipe, vk::Pipeline::compute(ctx, "raytrace.comp", types, 4 * sizeof(uint32_t)));
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, shaders::raytrace));
     p.pipeline_ = std::move(pipe);
     return p;
 }
@@ -58,11 +57,15 @@ void RaytracePass::render(vk::Context& ctx, vk::Timer& timer, const vk::Buffer& 
                 vk::barrier(cmd);  // cleared before accumulation
             }
             timer.begin(cmd, "raytrace");
-            pipeline_.bind(cmd, {{&frame}, {&scene.tri_pos}, {&scene.tri_nrm}, {&scene.mesh_materials}, {&nodes_},
-                                 {&prims_}, {&scene.points}, {&scene.colors}, {&scene.segments},
-                                 {&scene.strand_material}, {&scene.hair_materials}, {&accum}, {&depth}});
-            uint32_t push[4] = {scene.triangle_count, n, row0, rows};
-            pipeline_.push(cmd, push, sizeof(push));
+            using vk::at;
+            pipeline_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_RT_TRI_POS, &scene.tri_pos),
+                                 at(FF_B_RT_TRI_NRM, &scene.tri_nrm), at(FF_B_RT_MATERIALS, &scene.mesh_materials),
+                                 at(FF_B_RT_NODES, &nodes_), at(FF_B_RT_PRIMS, &prims_), at(FF_B_RT_POINTS, &scene.points),
+                                 at(FF_B_RT_COLORS, &scene.colors), at(FF_B_RT_SEGMENTS, &scene.segments),
+                                 at(FF_B_RT_STRAND_MAT, &scene.strand_material),
+                                 at(FF_B_RT_HAIR_MATERIALS, &scene.hair_materials), at(FF_B_RT_ACCUM, &accum),
+                                 at(FF_B_RT_DEPTH, &depth)});
+            pipeline_.push(cmd, gpu::GpuRaytracePush{scene.triangle_count, n, row0, rows});
             vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
             vk::barrier(cmd);  // the next batch accumulates onto this one; readback follows the last
             timer.end(cmd);

@@ -4,6 +4,7 @@
 #include <bit>
 
 #include "ff_shared.h"
+#include "render/shader_interfaces.h"
 
 namespace ff {
 
@@ -39,19 +40,9 @@ Result<ShadowPass> ShadowPass::create(vk::Context& ctx, uint32_t res, uint32_t h
                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                   VK_IMAGE_ASPECT_DEPTH_BIT, "shadow depth"));
     p.depth_image_ = std::move(img);
-    FF_TRY(mesh_pipe, vk::Pipeline::depth_only(ctx, "shadow_mesh.vert", "shadow_mesh.frag",
-                                               {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                               sizeof(uint32_t), VK_FORMAT_D32_SFLOAT));
-    FF_TRY(hair_pipe, vk::Pipeline::compute(ctx, "shadow_hair.comp",
-                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            5 * sizeof(uint32_t)));
-    FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, "shadow_composite.comp",
-                                            {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                            3 * sizeof(uint32_t)));
+    FF_TRY(mesh_pipe, vk::Pipeline::depth_only(ctx, shaders::shadow_mesh, shaders::shadow_mesh_frag, VK_FORMAT_D32_SFLOAT));
+    FF_TRY(hair_pipe, vk::Pipeline::compute(ctx, shaders::shadow_hair));
+    FF_TRY(comp_pipe, vk::Pipeline::compute(ctx, shaders::shadow_composite));
     p.mesh_ = std::move(mesh_pipe);
     p.hair_ = std::move(hair_pipe);
     p.composite_ = std::move(comp_pipe);
@@ -96,8 +87,8 @@ void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
         VkRect2D sc{{0, 0}, {res, res}};
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
-        mesh_.bind(cmd, {{&frame}, {&scene.tri_pos}});
-        mesh_.push(cmd, i);
+        mesh_.bind(cmd, {vk::at(FF_B_FRAME, &frame), vk::at(FF_B_SHADOW_MESH_TRI_POS, &scene.tri_pos)});
+        mesh_.push(cmd, gpu::GpuShadowMeshPush{i});
         vkCmdDraw(cmd, scene.triangle_count * 3, 1, 0, 0);
         vkCmdEndRendering(cmd);
         // The depth image is copied into light i's slot of the hairless buffer, then reused.
@@ -119,13 +110,12 @@ void ShadowPass::dispatch_hair(VkCommandBuffer cmd, const vk::Buffer& frame, con
     const DrawList& l = scene.full;
     const uint32_t groups = std::min<uint32_t>((l.capacity_strands + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
     for (uint32_t i = 0; i < lights; ++i) {
-        hair_.bind(cmd, {{&frame}, {&scene.points}, {&l.segments}, {&hair_depth}, {&scene.colors}, {&opacity},
-                         {&l.strands}});
-        struct {
-            uint32_t light, strands, mode, res;
-            float thin_px;
-        } push{i, l.capacity_strands, map_mode, hair_res, thin_px};
-        hair_.push(cmd, push);
+        using vk::at;
+        hair_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_SHADOW_HAIR_POINTS, &scene.points),
+                         at(FF_B_SHADOW_HAIR_SEGMENTS, &l.segments), at(FF_B_SHADOW_HAIR_HAIR, &hair_depth),
+                         at(FF_B_SHADOW_HAIR_COLORS, &scene.colors), at(FF_B_SHADOW_HAIR_OPACITY, &opacity),
+                         at(FF_B_SHADOW_HAIR_STRAND_SEGMENTS, &l.strands)});
+        hair_.push(cmd, gpu::GpuShadowHairPush{i, l.capacity_strands, map_mode, hair_res, thin_px});
         vkCmdDispatch(cmd, groups, 1, 1);
     }
 }
@@ -167,10 +157,12 @@ void ShadowPass::record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_
     if (mode != FF_HAIR_SHADOWS_NONE) {
         // Binary: the min of both maps. Deep opacity: the layers' running sums.
         const uint32_t plane = mode == FF_HAIR_SHADOWS_DOM ? hair_res * hair_res : res * res;
-        uint32_t push[3] = {plane * lights, mode, dom_layers};
-        composite_.bind(cmd, {{&mesh_depth}, {&hair_depth}, {&composite}, {&opacity}});
-        composite_.push(cmd, push, sizeof(push));
-        vkCmdDispatch(cmd, std::min<uint32_t>((push[0] + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+        const gpu::GpuCompositePush push{plane * lights, mode, dom_layers};
+        using vk::at;
+        composite_.bind(cmd, {at(FF_B_COMPOSITE_MESH, &mesh_depth), at(FF_B_COMPOSITE_HAIR, &hair_depth),
+                              at(FF_B_COMPOSITE_COMPOSITE, &composite), at(FF_B_COMPOSITE_OPACITY, &opacity)});
+        composite_.push(cmd, push);
+        vkCmdDispatch(cmd, std::min<uint32_t>((push.count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     }
     vk::barrier(cmd);  // surfaces and strands read the composite
     timer.end(cmd);

@@ -3,15 +3,14 @@
 #include <algorithm>
 
 #include "ff_shared.h"
+#include "render/shader_interfaces.h"
 
 namespace ff {
 
 Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
                                       uint32_t max_bands, bool lists) {
     StrandPass p;
-    std::vector<VkDescriptorType> types = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-    for (int i = 1; i <= 8; ++i) types.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    FF_TRY(shade, vk::Pipeline::compute(ctx, "hair_shade.comp", types, sizeof(uint32_t)));
+    FF_TRY(shade, vk::Pipeline::compute(ctx, shaders::hair_shade));
     p.shade_ = std::move(shade);
     if (!lists) return p;  // shading only: the tiled visibility (tile_pass.h) draws the strands
     p.width = width;
@@ -30,7 +29,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     p.heads = std::move(h);
     p.nodes = std::move(n);
     p.stats = std::move(s);
-    FF_TRY(pipe, vk::Pipeline::compute(ctx, "strand.comp", types, 6 * sizeof(uint32_t)));
+    FF_TRY(pipe, vk::Pipeline::compute(ctx, shaders::strand));
     p.pipeline_ = std::move(pipe);
     return p;
 }
@@ -49,9 +48,12 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
                                 const DrawList& list, const ShadowPass& shadow) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
-    shade_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list.segments}, {&scene.strand_material},
-                      {&scene.hair_materials}, {&shadow.composite}, {&shadow.opacity}, {&intensity}});
-    shade_.push(cmd, scene.segment_count);
+    using vk::at;
+    shade_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_SHADE_POINTS, &scene.points), at(FF_B_SHADE_COLORS, &scene.colors),
+                      at(FF_B_SHADE_SEGMENTS, &list.segments), at(FF_B_SHADE_STRAND_MAT, &scene.strand_material),
+                      at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow.composite),
+                      at(FF_B_SHADE_OPACITY, &shadow.opacity), at(FF_B_SHADE_INTENSITY, &intensity)});
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count});
     vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
 }
@@ -65,10 +67,12 @@ void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const
     vkCmdFillBuffer(cmd, stats.handle, VkDeviceSize(stats_slot) * FF_STAT_COUNT * 4, FF_STAT_COUNT * 4, 0);
     vk::barrier(cmd);  // cleared heads and counters before the appends
     if (list && list->capacity_segments > 0) {
-        pipeline_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&list->segments}, {&intensity},
-                             {&surface_depth}, {&heads}, {&nodes}, {&stats}});
-        uint32_t push[6] = {list->capacity_segments, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method};
-        pipeline_.push(cmd, push, sizeof(push));
+        using vk::at;
+        pipeline_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_STRAND_POINTS, &scene.points),
+                             at(FF_B_STRAND_COLORS, &scene.colors), at(FF_B_STRAND_SEGMENTS, &list->segments),
+                             at(FF_B_STRAND_INTENSITY, &intensity), at(FF_B_STRAND_SURF_DEPTH, &surface_depth),
+                             at(FF_B_STRAND_HEADS, &heads), at(FF_B_STRAND_NODES, &nodes), at(FF_B_STRAND_STATS, &stats)});
+        pipeline_.push(cmd, gpu::GpuStrandPush{list->capacity_segments, y0, y1, capacity, stats_slot * FF_STAT_COUNT, method});
         uint32_t groups = std::min<uint32_t>((list->capacity_segments + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u);
         vkCmdDispatch(cmd, groups, 1, 1);
     }

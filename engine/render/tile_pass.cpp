@@ -3,13 +3,18 @@
 #include <algorithm>
 
 #include "ff_shared.h"
+#include "render/shader_interfaces.h"
 
 namespace ff {
 
-namespace {
-constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-constexpr VkDescriptorType kUniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-}  // namespace
+void TilePass::bind_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
+                        const vk::Buffer& cursor_or_counts) {
+    // The count walk adds to the counts, the write walk takes slots from the cursors: the same binding.
+    using vk::at;
+    bin_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_BINNING_POINTS, &scene.points),
+                    at(FF_B_BINNING_SEGMENTS, &list.segments), at(FF_B_BINNING_CURSOR, &cursor_or_counts),
+                    at(FF_B_BINNING_ENTRIES, &entries), at(FF_B_BINNING_STATS, &stats)});
+}
 
 Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes) {
     TilePass p;
@@ -34,16 +39,11 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     p.row_ends = std::move(r);
     p.entries = std::move(e);
     p.stats = std::move(s);
-    FF_TRY(bin, vk::Pipeline::compute(ctx, "strand_bin.comp",
-                                      {kUniform, kStorage, kStorage, kStorage, kStorage, kStorage},
-                                      sizeof(gpu::GpuTilePush)));
-    FF_TRY(sort, vk::Pipeline::compute(ctx, "strand_sort.comp", {kStorage, kStorage, kStorage}, sizeof(gpu::GpuTilePush)));
+    FF_TRY(bin, vk::Pipeline::compute(ctx, shaders::strand_bin));
+    FF_TRY(sort, vk::Pipeline::compute(ctx, shaders::strand_sort));
     p.sort_ = std::move(sort);
-    FF_TRY(scan, vk::Pipeline::compute(ctx, "strand_scan.comp", {kStorage, kStorage, kStorage, kStorage, kStorage},
-                                       sizeof(gpu::GpuTilePush)));
-    std::vector<VkDescriptorType> types = {kUniform};
-    for (int i = 1; i <= 12; ++i) types.push_back(kStorage);
-    FF_TRY(tile, vk::Pipeline::compute(ctx, "strand_tile.comp", types, sizeof(gpu::GpuTilePush)));
+    FF_TRY(scan, vk::Pipeline::compute(ctx, shaders::strand_scan));
+    FF_TRY(tile, vk::Pipeline::compute(ctx, shaders::strand_tile));
     p.bin_ = std::move(bin);
     p.scan_ = std::move(scan);
     p.tile_ = std::move(tile);
@@ -77,12 +77,14 @@ void TilePass::record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const 
     vk::barrier(cmd);
     push.mode = FF_BIN_COUNT;
     if (list && list->capacity_segments > 0) {
-        bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&counts}, {&entries}, {&stats}});
+        bind_bin(cmd, frame, scene, *list, counts);
         bin_.push(cmd, push);
         vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
         vk::barrier(cmd);
     }
-    scan_.bind(cmd, {{&counts}, {&offsets}, {&cursor}, {&row_ends}, {&stats}});
+    using vk::at;
+    scan_.bind(cmd, {at(FF_B_SCAN_COUNTS, &counts), at(FF_B_SCAN_OFFSETS, &offsets), at(FF_B_SCAN_CURSOR, &cursor),
+                     at(FF_B_SCAN_ROW_ENDS, &row_ends), at(FF_B_SCAN_STATS, &stats)});
     scan_.push(cmd, push);
     vkCmdDispatch(cmd, 1, 1, 1);
     vk::barrier(cmd);
@@ -130,14 +132,15 @@ gpu::GpuTilePush TilePass::band_push(const DrawList* list, const TileBand& band,
 void TilePass::record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                           const TileBand& band, uint32_t method) {
     if (!list || list->capacity_segments == 0) return;
-    bin_.bind(cmd, {{&frame}, {&scene.points}, {&list->segments}, {&cursor}, {&entries}, {&stats}});
+    bind_bin(cmd, frame, scene, *list, cursor);
     bin_.push(cmd, band_push(list, band, method));
     vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);
     vk::barrier(cmd);
 }
 
 void TilePass::record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method) {
-    sort_.bind(cmd, {{&counts}, {&offsets}, {&entries}});
+    sort_.bind(cmd, {vk::at(FF_B_SORT_COUNTS, &counts), vk::at(FF_B_SORT_OFFSETS, &offsets),
+                     vk::at(FF_B_SORT_ENTRIES, &entries)});
     sort_.push(cmd, band_push(list, band, method));
     vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
     vk::barrier(cmd);
@@ -153,8 +156,13 @@ void TilePass::record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, cons
     push.max_per_pixel = max_per_pixel;
     // Without hair the segments, colours and intensities are never read; any buffer binds.
     const vk::Buffer& seg = list ? list->segments : scene.points;
-    tile_.bind(cmd, {{&frame}, {&scene.points}, {&scene.colors}, {&seg}, {&intensity}, {&surface_color},
-                     {&surface_depth}, {&counts}, {&offsets}, {&entries}, {&out_color}, {&out_depth}, {&stats}});
+    using vk::at;
+    tile_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_TILE_POINTS, &scene.points), at(FF_B_TILE_COLORS, &scene.colors),
+                     at(FF_B_TILE_SEGMENTS, &seg), at(FF_B_TILE_INTENSITY, &intensity),
+                     at(FF_B_TILE_SURF_COLOR, &surface_color), at(FF_B_TILE_SURF_DEPTH, &surface_depth),
+                     at(FF_B_TILE_COUNTS, &counts), at(FF_B_TILE_OFFSETS, &offsets), at(FF_B_TILE_ENTRIES, &entries),
+                     at(FF_B_TILE_OUT_COLOR, &out_color), at(FF_B_TILE_OUT_DEPTH, &out_depth),
+                     at(FF_B_TILE_STATS, &stats)});
     tile_.push(cmd, push);
     vkCmdDispatch(cmd, tiles_x, band.row1 - band.row0, 1);
     vk::barrier(cmd);

@@ -49,6 +49,8 @@ public:
     vk::Buffer counts, offsets, cursor, row_ends, entries, stats;
 
 private:
+    void bind_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
+                  const vk::Buffer& cursor_or_counts);
     gpu::GpuTilePush push_for(const DrawList* list, uint32_t method) const;
     gpu::GpuTilePush band_push(const DrawList* list, const TileBand& band, uint32_t method) const;
     vk::Pipeline bin_, scan_, tile_, sort_;

@@ -1,7 +1,11 @@
 #include "vk/resources.h"
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <fstream>
+
+#include "vk/spirv_interface.h"
 
 namespace ff::vk {
 
@@ -210,6 +214,7 @@ Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
         std::swap(layout, o.layout);
         std::swap(set_layout_, o.set_layout_);
         std::swap(types_, o.types_);
+        std::swap(push_bytes_, o.push_bytes_);
         std::swap(bind_point, o.bind_point);
         std::swap(stages_, o.stages_);
     }
@@ -271,9 +276,13 @@ static void make_layouts(Context& ctx, const std::vector<VkDescriptorType>& type
 Result<Pipeline> Pipeline::compute(Context& ctx, const std::string& shader, std::vector<VkDescriptorType> bindings,
                                    uint32_t push_constant_bytes, std::vector<uint32_t> spec) {
     FF_TRY(code, load_spirv(shader));
+    FF_TRY(reflected, reflect_spirv(code));
+    if (auto ok = check_interface(shader, reflected, bindings, push_constant_bytes); !ok)
+        return std::unexpected(ok.error());
     Pipeline p;
     p.ctx_ = &ctx;
     p.types_ = std::move(bindings);
+    p.push_bytes_ = push_constant_bytes;
     p.stages_ = VK_SHADER_STAGE_COMPUTE_BIT;
     p.bind_point = VK_PIPELINE_BIND_POINT_COMPUTE;
     make_layouts(ctx, p.types_, p.stages_, push_constant_bytes, &p.set_layout_, &p.layout);
@@ -291,14 +300,23 @@ Result<Pipeline> Pipeline::compute(Context& ctx, const std::string& shader, std:
     return p;
 }
 
-Result<Pipeline> Pipeline::depth_only(Context& ctx, const std::string& vert, const std::string& frag,
-                                      std::vector<VkDescriptorType> bindings, uint32_t push_constant_bytes,
+Result<Pipeline> Pipeline::depth_only(Context& ctx, const ShaderInterface& iface, const std::string& frag,
                                       VkFormat depth_format) {
+    const std::string& vert = iface.shader;
+    const uint32_t push_constant_bytes = iface.push_bytes;
     FF_TRY(vcode, load_spirv(vert));
     FF_TRY(fcode, load_spirv(frag));
+    // The layout is both stages': the fragment shader's bindings join the vertex shader's.
+    FF_TRY(vr, reflect_spirv(vcode));
+    FF_TRY(fr, reflect_spirv(fcode));
+    for (auto& [b, t] : fr.bindings) vr.bindings.emplace(b, t);
+    vr.push_bytes = std::max(vr.push_bytes, fr.push_bytes);
+    if (auto ok = check_interface(vert + " + " + frag, vr, iface.bindings, push_constant_bytes); !ok)
+        return std::unexpected(ok.error());
     Pipeline p;
     p.ctx_ = &ctx;
-    p.types_ = std::move(bindings);
+    p.types_ = iface.bindings;
+    p.push_bytes_ = push_constant_bytes;
     p.stages_ = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     p.bind_point = VK_PIPELINE_BIND_POINT_GRAPHICS;
     make_layouts(ctx, p.types_, p.stages_, push_constant_bytes, &p.set_layout_, &p.layout);
@@ -349,8 +367,18 @@ Result<Pipeline> Pipeline::depth_only(Context& ctx, const std::string& vert, con
     return p;
 }
 
-void Pipeline::bind(VkCommandBuffer cmd, std::initializer_list<Binding> resources) const {
-    FF_CHECK_MSG(resources.size() == types_.size(), "binding count does not match the pipeline layout");
+void Pipeline::bind(VkCommandBuffer cmd, std::span<const Binding> list) const {
+    FF_CHECK_MSG(list.size() == types_.size(), "binding count does not match the pipeline layout");
+    // Named bindings (vk::at) are put in binding order, each once; unnamed ones are in order already.
+    std::vector<Binding> resources(list.begin(), list.end());
+    if (list.size() > 0 && list.begin()->index != ~0u) {
+        std::vector<Binding> ordered(types_.size());
+        for (const Binding& b : list) {
+            FF_CHECK_MSG(b.index < types_.size() && ordered[b.index].index == ~0u, "a binding index out of range or given twice");
+            ordered[b.index] = b;
+        }
+        resources = std::move(ordered);
+    }
     std::vector<VkWriteDescriptorSet> writes(types_.size());
     std::vector<VkDescriptorBufferInfo> infos(types_.size());
     std::vector<VkWriteDescriptorSetAccelerationStructureKHR> as(types_.size());
@@ -379,6 +407,7 @@ void Pipeline::bind(VkCommandBuffer cmd, std::initializer_list<Binding> resource
 }
 
 void Pipeline::push(VkCommandBuffer cmd, const void* data, uint32_t size) const {
+    FF_CHECK_MSG(size == push_bytes_, "push constants of another size than the pipeline's");
     vkCmdPushConstants(cmd, layout, stages_, 0, size, data);
 }
 

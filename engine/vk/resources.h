@@ -74,9 +74,22 @@ private:
 };
 
 // A resource bound at one binding of a push-descriptor set.
+// A resource for one descriptor binding. Passes name the binding (at(FF_B_TILE_POINTS, &points), ff_shared.h);
+// without an index, bindings are taken in order (the shader unit tests).
 struct Binding {
     const Buffer* buffer = nullptr;
     VkAccelerationStructureKHR accel = VK_NULL_HANDLE;
+    uint32_t index = ~0u;
+};
+inline Binding at(uint32_t index, const Buffer* buffer) { return {buffer, VK_NULL_HANDLE, index}; }
+inline Binding at(uint32_t index, VkAccelerationStructureKHR accel) { return {nullptr, accel, index}; }
+
+// A shader and the layout C++ gives it: one descriptor type per binding 0, 1, 2, ... of set 0, and the size
+// of its push constants. render/shader_interfaces.cpp holds every pass's; the SPIR-V must agree with it.
+struct ShaderInterface {
+    std::string shader;                      // "strand_tile.comp"
+    std::vector<VkDescriptorType> bindings;
+    uint32_t push_bytes = 0;
 };
 
 // A pipeline whose single descriptor set (set 0) is a push-descriptor set of the given types,
@@ -89,18 +102,28 @@ public:
     ~Pipeline() { reset(); }
     void reset();
 
-    // spec: values of specialization constants 0, 1, 2, ... (32-bit each).
+    // spec: values of specialization constants 0, 1, 2, ... (32-bit each). The shader's SPIR-V must declare
+    // exactly these bindings and a push-constant block of this size (vk/spirv_interface.h), else an error.
     static Result<Pipeline> compute(Context& ctx, const std::string& shader, std::vector<VkDescriptorType> bindings,
                                     uint32_t push_constant_bytes = 0, std::vector<uint32_t> spec = {});
-    // A depth-only graphics pipeline with no vertex input (the vertex shader fetches from buffers).
-    static Result<Pipeline> depth_only(Context& ctx, const std::string& vert, const std::string& frag,
-                                       std::vector<VkDescriptorType> bindings, uint32_t push_constant_bytes,
+    static Result<Pipeline> compute(Context& ctx, const ShaderInterface& shader, std::vector<uint32_t> spec = {}) {
+        return compute(ctx, shader.shader, shader.bindings, shader.push_bytes, std::move(spec));
+    }
+    // A depth-only graphics pipeline with no vertex input (the vertex shader fetches from buffers); the
+    // interface is the two stages' together.
+    static Result<Pipeline> depth_only(Context& ctx, const ShaderInterface& vert, const std::string& frag,
                                        VkFormat depth_format);
 
-    void bind(VkCommandBuffer cmd, std::initializer_list<Binding> resources) const;
+    void bind(VkCommandBuffer cmd, std::span<const Binding> resources) const;
+    void bind(VkCommandBuffer cmd, std::initializer_list<Binding> resources) const {
+        bind(cmd, std::span<const Binding>(resources.begin(), resources.size()));
+    }
     void push(VkCommandBuffer cmd, const void* data, uint32_t size) const;
     template <class T>
-    void push(VkCommandBuffer cmd, const T& value) const { push(cmd, &value, sizeof(T)); }
+    void push(VkCommandBuffer cmd, const T& value) const {
+        FF_CHECK_MSG(sizeof(T) == push_bytes_, "push constants of another size than the pipeline's");
+        push(cmd, &value, sizeof(T));
+    }
 
     VkPipeline handle = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
@@ -110,6 +133,7 @@ private:
     Context* ctx_ = nullptr;
     VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
     std::vector<VkDescriptorType> types_;
+    uint32_t push_bytes_ = 0;
     VkShaderStageFlags stages_ = 0;
 };
 

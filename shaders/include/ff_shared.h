@@ -5,6 +5,7 @@
 #define FF_SHARED_H
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
 namespace ff::gpu {
@@ -13,8 +14,10 @@ using uvec4 = glm::uvec4;
 using mat4 = glm::mat4;
 using uint = uint32_t;
 #define FF_STRUCT(name) struct alignas(16) name
+#define FF_PUSH(name) struct name  // push constants: 4-byte fields, sized as the GLSL block
 #else
 #define FF_STRUCT(name) struct name
+#define FF_PUSH(name) struct name
 #endif
 
 #define FF_MAX_LIGHTS 8
@@ -194,7 +197,7 @@ FF_STRUCT(GpuFragment) {
 #define FF_BIN_COUNT 0u
 #define FF_BIN_WRITE 1u
 
-// Push constants of the three tiled passes.
+// Push constants of the tiled passes (strand_bin, strand_scan, strand_sort, strand_tile).
 FF_STRUCT(GpuTilePush) {
     uint segment_count;  // draw-list slots
     uint tiles_x;
@@ -209,6 +212,182 @@ FF_STRUCT(GpuTilePush) {
     uint mode;           // strand_bin.comp: FF_BIN_*
     uint unused;
 };
+
+// ---- Shader interfaces ----------------------------------------------------------------------------
+// Each shader's descriptor bindings (set 0) and push-constant block. GLSL declares its buffers at these
+// binding numbers and its push constants as these structs; C++ binds by the same names (vk::at) and
+// describes each pipeline's layout from the counts (render/shader_interfaces.h). At build time
+// ff_check_shaders compares every compiled shader's SPIR-V with its C++ description (binding count and
+// types, push-constant size): a mismatch fails the build.
+#define FF_B_FRAME 0  // the frame constants (frame.glsl), a uniform buffer, in every shader that includes it
+
+// surface_bvh.comp, surface_rq.comp (surface.glsl); the BVH variant has no TLAS binding
+#define FF_B_SURFACE_TRI_POS 1
+#define FF_B_SURFACE_TRI_NRM 2
+#define FF_B_SURFACE_MATERIALS 3
+#define FF_B_SURFACE_NODES 4
+#define FF_B_SURFACE_PRIMS 5
+#define FF_B_SURFACE_SHADOW 6
+#define FF_B_SURFACE_OUT_COLOR 7
+#define FF_B_SURFACE_OUT_DEPTH 8
+#define FF_B_SURFACE_OPACITY 9
+#define FF_B_SURFACE_TLAS 10
+#define FF_BINDINGS_SURFACE_BVH 10
+#define FF_BINDINGS_SURFACE_RQ 11
+
+// hair_shade.comp
+#define FF_B_SHADE_POINTS 1
+#define FF_B_SHADE_COLORS 2
+#define FF_B_SHADE_SEGMENTS 3
+#define FF_B_SHADE_STRAND_MAT 4
+#define FF_B_SHADE_MATERIALS 5
+#define FF_B_SHADE_SHADOW 6
+#define FF_B_SHADE_OPACITY 7
+#define FF_B_SHADE_INTENSITY 8
+#define FF_BINDINGS_SHADE 9
+FF_PUSH(GpuShadePush) {
+    uint segment_count;  // draw-list slots
+};
+
+// lod.comp
+#define FF_B_LOD_POINTS 1
+#define FF_B_LOD_STRAND_SEGS 2
+#define FF_B_LOD_SEGMENTS 3
+#define FF_B_LOD_DRAW 4
+#define FF_B_LOD_DRAW_STRANDS 5
+#define FF_B_LOD_COUNTERS 6
+#define FF_BINDINGS_LOD 7
+FF_PUSH(GpuLodPush) {
+    uint strand_count;
+    float lod_px;  // the screen-space error setting, pixels
+};
+
+// raytrace.comp
+#define FF_B_RT_TRI_POS 1
+#define FF_B_RT_TRI_NRM 2
+#define FF_B_RT_MATERIALS 3
+#define FF_B_RT_NODES 4
+#define FF_B_RT_PRIMS 5
+#define FF_B_RT_POINTS 6
+#define FF_B_RT_COLORS 7
+#define FF_B_RT_SEGMENTS 8
+#define FF_B_RT_STRAND_MAT 9
+#define FF_B_RT_HAIR_MATERIALS 10
+#define FF_B_RT_ACCUM 11
+#define FF_B_RT_DEPTH 12
+#define FF_BINDINGS_RT 13
+FF_PUSH(GpuRaytracePush) {
+    uint triangle_count;  // prims below are triangles, the rest segments (prim - triangle_count)
+    uint n;               // samples per pixel per axis
+    uint row0;            // first sample row of this dispatch
+    uint rows;            // sample rows in this dispatch
+};
+
+// resolve.comp
+#define FF_B_RESOLVE_SURF_COLOR 1
+#define FF_B_RESOLVE_SURF_DEPTH 2
+#define FF_B_RESOLVE_HEADS 3
+#define FF_B_RESOLVE_NODES 4
+#define FF_B_RESOLVE_OUT_COLOR 5
+#define FF_B_RESOLVE_OUT_DEPTH 6
+#define FF_B_RESOLVE_STATS 7
+#define FF_BINDINGS_RESOLVE 8
+FF_PUSH(GpuResolvePush) {
+    uint band_y0;
+    uint band_y1;
+    uint capacity;      // node pool size: a list longer than that is corrupt, stop walking it
+    uint stats_offset;  // this band's FF_STAT_COUNT counters
+    uint method;        // FF_HAIR_*
+};
+
+// shadow_mesh.vert (+ shadow_mesh.frag, which binds nothing)
+#define FF_B_SHADOW_MESH_TRI_POS 1
+#define FF_BINDINGS_SHADOW_MESH 2
+FF_PUSH(GpuShadowMeshPush) {
+    uint light;
+};
+
+// shadow_hair.comp
+#define FF_B_SHADOW_HAIR_POINTS 1
+#define FF_B_SHADOW_HAIR_SEGMENTS 2
+#define FF_B_SHADOW_HAIR_HAIR 3
+#define FF_B_SHADOW_HAIR_COLORS 4
+#define FF_B_SHADOW_HAIR_OPACITY 5
+#define FF_B_SHADOW_HAIR_STRAND_SEGMENTS 6
+#define FF_BINDINGS_SHADOW_HAIR 7
+FF_PUSH(GpuShadowHairPush) {
+    uint light;
+    uint strand_count;
+    uint mode;      // FF_HAIR_SHADOWS_*
+    uint res;       // the hair maps' resolution (GpuLight.shadow.w)
+    float thin_px;  // > 0: stochastic thinning below this width, texels (deep opacity with level of detail)
+};
+
+// shadow_composite.comp (no frame constants)
+#define FF_B_COMPOSITE_MESH 0
+#define FF_B_COMPOSITE_HAIR 1
+#define FF_B_COMPOSITE_COMPOSITE 2
+#define FF_B_COMPOSITE_OPACITY 3
+#define FF_BINDINGS_COMPOSITE 4
+FF_PUSH(GpuCompositePush) {
+    uint count;   // texels of all lights
+    uint mode;    // FF_HAIR_SHADOWS_BINARY or FF_HAIR_SHADOWS_DOM
+    uint layers;  // deep-opacity layers per light
+};
+
+// strand.comp (lists visibility)
+#define FF_B_STRAND_POINTS 1
+#define FF_B_STRAND_COLORS 2
+#define FF_B_STRAND_SEGMENTS 3
+#define FF_B_STRAND_INTENSITY 4
+#define FF_B_STRAND_SURF_DEPTH 5
+#define FF_B_STRAND_HEADS 6
+#define FF_B_STRAND_NODES 7
+#define FF_B_STRAND_STATS 8
+#define FF_BINDINGS_STRAND 9
+FF_PUSH(GpuStrandPush) {
+    uint segment_count;
+    uint band_y0;
+    uint band_y1;
+    uint capacity;
+    uint stats_offset;  // this band's FF_STAT_COUNT counters
+    uint method;        // FF_HAIR_*
+};
+
+// The tiled passes; all four take GpuTilePush.
+// strand_bin.comp
+#define FF_B_BINNING_POINTS 1
+#define FF_B_BINNING_SEGMENTS 2
+#define FF_B_BINNING_CURSOR 3
+#define FF_B_BINNING_ENTRIES 4
+#define FF_B_BINNING_STATS 5
+#define FF_BINDINGS_BINNING 6
+// strand_scan.comp (no frame constants)
+#define FF_B_SCAN_COUNTS 0
+#define FF_B_SCAN_OFFSETS 1
+#define FF_B_SCAN_CURSOR 2
+#define FF_B_SCAN_ROW_ENDS 3
+#define FF_B_SCAN_STATS 4
+#define FF_BINDINGS_SCAN 5
+// strand_sort.comp (no frame constants)
+#define FF_B_SORT_COUNTS 0
+#define FF_B_SORT_OFFSETS 1
+#define FF_B_SORT_ENTRIES 2
+#define FF_BINDINGS_SORT 3
+// strand_tile.comp
+#define FF_B_TILE_POINTS 1
+#define FF_B_TILE_COLORS 2
+#define FF_B_TILE_SEGMENTS 3
+#define FF_B_TILE_INTENSITY 4
+#define FF_B_TILE_SURF_COLOR 5
+#define FF_B_TILE_SURF_DEPTH 6
+#define FF_B_TILE_COUNTS 7
+#define FF_B_TILE_OFFSETS 8
+#define FF_B_TILE_ENTRIES 9
+#define FF_B_TILE_OUT_COLOR 10
+#define FF_B_TILE_OUT_DEPTH 11
+#define FF_B_TILE_STATS 12
+#define FF_BINDINGS_TILE 13
 
 // Triangles, global ids: 3 consecutive vec4 positions (w of the first = mesh index) and 3 normals.
 // Per mesh: albedo.
@@ -225,6 +404,13 @@ static_assert(sizeof(GpuHairMaterial) == 48);
 static_assert(sizeof(GpuFragment) == 16);
 static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
+// The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
+// SPIR-V by ff_check_shaders).
+static_assert(sizeof(GpuShadePush) == 4 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
+static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
+static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);
+static_assert(offsetof(GpuTilePush, mode) == 40 && offsetof(GpuStrandPush, method) == 20);
 }  // namespace ff::gpu
 #endif
 
