@@ -8,24 +8,31 @@ set(FF_TEST_ENV
   "FF_BIN_DIR=${CMAKE_BINARY_DIR}"
   "FF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
+# What the three test binaries share (tests/common/test_support.h): TempDir, data_dir(), FF_REQUIRE_FILE, ...
+# FF_TEST_SOURCE_DIR is where data_dir() and source_dir() start from when ctest's FF_SOURCE_DIR is not set.
+add_library(ff_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_support.cpp)
+target_include_directories(ff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(ff_test_support PRIVATE FF_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(ff_test_support PUBLIC GTest::gtest)
+
 # CPU-only tests: file formats, generators, BVH building. No Vulkan device needed.
 file(GLOB FF_CPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpu/*.cpp)
 add_executable(test_cpu ${FF_CPU_TESTS})
-target_link_libraries(test_cpu PRIVATE ff_engine GTest::gtest_main)
+target_link_libraries(test_cpu PRIVATE ff_engine ff_test_support GTest::gtest_main)
 gtest_discover_tests(test_cpu PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # GPU tests: shader unit tests and rendered-image tests on lavapipe.
 file(GLOB FF_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 add_executable(test_gpu ${FF_GPU_TESTS})
 target_include_directories(test_gpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_gpu PRIVATE ff_engine GTest::gtest)
+target_link_libraries(test_gpu PRIVATE ff_engine ff_test_support GTest::gtest)
 gtest_discover_tests(test_gpu PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # Command-line tests: bad input through the real binary (exit status, one error line, no file).
 file(GLOB FF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(FF_CLI_TESTS)
   add_executable(test_cli ${FF_CLI_TESTS})
-  target_link_libraries(test_cli PRIVATE ff_engine GTest::gtest_main)
+  target_link_libraries(test_cli PRIVATE ff_engine ff_test_support GTest::gtest_main)
   add_dependencies(test_cli filiform-render filiform-export)
   add_dependencies(test_cli filiform-view)  # tests/cli/test_viewer.cpp runs it under xvfb-run
   gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,5 @@
-// What the command-line tests share: where the apps are, shell quoting, a fresh folder per test.
+// What the command-line tests share: where the apps are, shell quoting, a fresh folder per test. (What all the
+// test binaries share is in tests/common/test_support.h, included from here.)
 #pragma once
 
 #include <unistd.h>
@@ -9,16 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 namespace ff::cli_test {
 
 namespace fs = std::filesystem;
 
-// The built app `name` (filiform-render, filiform-view, filiform-export): FF_BIN_DIR from ctest, else the
-// build folder above this test binary's folder.
-inline fs::path app(const char* name) {
-    if (const char* d = std::getenv("FF_BIN_DIR")) return fs::path(d) / "apps" / name;
-    return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "apps" / name;
-}
+// The built app `name` (filiform-render, filiform-view, filiform-export) under ff::test::bin_dir().
+inline fs::path app(const char* name) { return test::bin_dir() / "apps" / name; }
 
 // Shell-quoted path (built by appending: "'" + std::string trips a GCC 12 -Wrestrict false positive).
 inline std::string quoted(const fs::path& p) {

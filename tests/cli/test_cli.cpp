@@ -30,6 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using cli_test::quoted;
+using test::read_file;
+using test::write_file;
 
 fs::path binary() { return cli_test::app("filiform-render"); }
 
@@ -38,23 +40,6 @@ struct CliRun {
     std::string err;
     std::vector<std::string> error_lines;  // stderr lines containing "error"
 };
-
-std::string read_text(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
-void write_text(const fs::path& p, const std::string& s) {
-    std::ofstream f(p, std::ios::binary);
-    f << s;
-}
-
-void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
-    std::ofstream f(p, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
 
 // Each test gets its own folder: inputs in in/, the output image goes to out/, which must stay empty on failure.
 class Cli : public ::testing::Test {
@@ -81,7 +66,7 @@ protected:
         cmd += " > /dev/null";
         int s = std::system(cmd.c_str());
         r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + (WIFSIGNALED(s) ? WTERMSIG(s) : 0);
-        r.err = read_text(err);
+        r.err = read_file(err);
         std::istringstream ls(r.err);
         for (std::string line; std::getline(ls, line);)
             if (line.find("error") != std::string::npos) r.error_lines.push_back(line);
@@ -102,7 +87,7 @@ protected:
 
     // A scene file in in/ with the given JSON; returns its quoted path for the command line.
     std::string scene(const std::string& json, const std::string& name = "scene.json") {
-        write_text(in() / name, json);
+        write_file(in() / name, json);
         return quoted(in() / name);
     }
 
@@ -179,7 +164,7 @@ TEST_F(Cli, NanNumber) {
 TEST_F(Cli, HairTruncated) {
     HairBytes h = valid_hair();
     h.b.resize(h.b.size() - 7);
-    write_bytes(in() / "cut.hair", h.b);
+    write_file(in() / "cut.hair", h.b);
     expect_rejected(scene(hair_scene("cut.hair")), {"cut.hair", "size"});
 }
 
@@ -188,7 +173,7 @@ TEST_F(Cli, HairCountsDoNotMatchSize) {
     HairBytes h = valid_hair();
     HairBytes head = hair_header(4, 12, flag_points);
     std::copy(head.b.begin(), head.b.end(), h.b.begin());
-    write_bytes(in() / "counts.hair", h.b);
+    write_file(in() / "counts.hair", h.b);
     expect_rejected(scene(hair_scene("counts.hair")), {"counts.hair", "size"});
 }
 
@@ -198,7 +183,7 @@ TEST_F(Cli, HairSegmentsOverrunPoints) {
     h.u16(2);
     h.u16(5);
     for (int i = 0; i < 18; ++i) h.f32(0.1f * float(i));
-    write_bytes(in() / "overrun.hair", h.b);
+    write_file(in() / "overrun.hair", h.b);
     expect_rejected(scene(hair_scene("overrun.hair")), {"overrun.hair", "segments"});
 }
 
@@ -206,7 +191,7 @@ TEST_F(Cli, HairNanPoint) {
     HairBytes h = valid_hair();
     float nan = std::nanf("");
     std::memcpy(h.b.data() + 128 + 12 * 4 + 4, &nan, 4);  // points[4].y
-    write_bytes(in() / "nan.hair", h.b);
+    write_file(in() / "nan.hair", h.b);
     expect_rejected(scene(hair_scene("nan.hair")), {"nan.hair", "points[4]"});
 }
 
@@ -219,8 +204,8 @@ TEST_F(Cli, GltfWithoutTriangles) {
         std::memcpy(b, &f, 4);
         bin.insert(bin.end(), b, b + 4);
     }
-    write_bytes(in() / "points.bin", bin);
-    write_text(in() / "points.gltf", R"({
+    write_file(in() / "points.bin", bin);
+    write_file(in() / "points.gltf", R"({
   "asset": {"version": "2.0"},
   "buffers": [{"byteLength": 36, "uri": "points.bin"}],
   "bufferViews": [{"buffer": 0, "byteLength": 36}],
@@ -255,9 +240,9 @@ TEST_F(Cli, UnknownOption) { expect_rejected("--frobnicate", {"--frobnicate"}); 
 // The README's synopsis of filiform-render names exactly the options --help lists (-o and -q standing for
 // --output and --quiet), so that neither drifts from the parser.
 TEST_F(Cli, ReadmeSynopsisListsEveryOption) {
-    const char* src = std::getenv("FF_SOURCE_DIR");
-    if (!src) GTEST_SKIP() << "FF_SOURCE_DIR is not set (ctest sets it)";
-    const std::string readme = read_text(fs::path(src) / "README.md");
+    const fs::path readme_path = test::source_dir() / "README.md";
+    FF_REQUIRE_FILE(readme_path);
+    const std::string readme = read_file(readme_path);
     const size_t section = readme.find("## filiform-render\n");
     ASSERT_NE(section, std::string::npos);
     const size_t open = readme.find("```\n", section), close = readme.find("```", open + 4);
@@ -281,7 +266,7 @@ TEST_F(Cli, ReadmeSynopsisListsEveryOption) {
         return out;
     };
     ASSERT_EQ(std::system((quoted(binary()) + " --help > " + quoted(dir_ / "help.txt")).c_str()), 0);
-    std::set<std::string> from_help = flags(read_text(dir_ / "help.txt")), from_readme = flags(synopsis);
+    std::set<std::string> from_help = flags(read_file(dir_ / "help.txt")), from_readme = flags(synopsis);
     from_help.insert("--help");  // the synopsis need not list --help
     from_readme.insert("--help");
     std::string missing, extra;
@@ -322,7 +307,7 @@ TEST_F(Cli, SceneFileThatIsADeviceOrFifo) {
 TEST_F(Cli, EscapeSequencesInValuesStayOnOneLine) {
     expect_rejected(scene("{\"lights\": [{\"type\": \"spot\\n\\u001b[2Jgone\"}]}"),
                     {"scene.json", "lights[0].type", "\\n\\x1b[2Jgone"});
-    EXPECT_EQ(read_text(dir_ / "stderr.txt").find('\x1b'), std::string::npos);
+    EXPECT_EQ(read_file(dir_ / "stderr.txt").find('\x1b'), std::string::npos);
 }
 
 TEST_F(Cli, GeneratorPointTotalOverTheLimit) {

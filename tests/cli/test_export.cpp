@@ -22,13 +22,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_all(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using ff::test::read_file;
 
 struct ExportRun {
     int status = -1;
@@ -47,7 +41,7 @@ ExportRun run_export(const fs::path& dir, const std::string& args) {
     cmd += ff::cli_test::quoted(err);
     cmd += ">/dev/null";
     int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_all(err)};
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_file(err)};
 }
 
 template <class T>
@@ -109,7 +103,7 @@ struct Export {
 
 Export read_export(const fs::path& p) {
     Export e;
-    e.data = read_all(p);
+    e.data = read_file(p);
     EXPECT_GE(e.data.size(), 16u);
     EXPECT_EQ(e.data.substr(0, 8), "FFEXPORT");
     uint64_t len = 0;

@@ -26,13 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using cli_test::quoted;
-
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using test::read_file;
 
 // A small scene: a sphere with a few hundred strands under one directional light, at 96x72, so
 // that a frame takes milliseconds on lavapipe even with the validation layer.
@@ -76,7 +70,7 @@ protected:
         int raw = std::system(cmd.c_str());
         ViewerRun r;
         r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-        r.err = slurp(err);
+        r.err = read_file(err);
         return r;
     }
 

@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <vector>
@@ -11,16 +10,13 @@
 #include "accel/bvh.h"
 #include "accel/intersect.h"
 #include "scene/gltf_loader.h"
+#include "test_support.h"
 
 namespace ff {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path data_dir() {
-    const char* env = std::getenv("FF_DATA_DIR");
-    return env && *env ? fs::path(env) : fs::path("/work/shared/data");
-}
+using test::data_dir;
 
 struct TreeStats {
     size_t leaves = 0;
@@ -277,7 +273,7 @@ TEST(Bvh, RandomSoupMatchesBruteForce) {
 
 TEST(Bvh, TeapotMatchesBruteForce) {
     const fs::path p = data_dir() / "teapot.gltf";
-    if (!fs::exists(p)) GTEST_SKIP() << "data file " << p << " not found; set FF_DATA_DIR";
+    FF_REQUIRE_FILE(p);
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
     std::vector<glm::vec3> tris;

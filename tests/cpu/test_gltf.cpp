@@ -2,10 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -14,43 +12,14 @@
 
 #include "scene/gltf_loader.h"
 #include "scene/shapes.h"
+#include "test_support.h"
 
 namespace ff {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path data_dir() {
-    const char* env = std::getenv("FF_DATA_DIR");
-    return env && *env ? fs::path(env) : fs::path("/work/shared/data");
-}
-
-// Skips the calling test when a data file is missing (data is fetched separately from the sources).
-#define REQUIRE_DATA(path)                                                                  \
-    do {                                                                                    \
-        if (!fs::exists(path)) GTEST_SKIP() << "data file " << (path) << " not found; set FF_DATA_DIR"; \
-    } while (0)
-
-// A fresh directory per test, removed afterwards.
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() /
-               ("ff_gltf_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    fs::path write(const std::string& name, const std::string& bytes) const {
-        fs::path p = path / name;
-        std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-        return p;
-    }
-};
+using test::data_dir;
+using test::TempDir;
 
 template <class T>
 std::string bytes_of(const std::vector<T>& v) {
@@ -106,7 +75,7 @@ void expect_flat_normals(const Mesh& m) {
 
 TEST(GltfReal, FoxSkinnedGlb) {
     const fs::path p = data_dir() / "Fox.glb";
-    REQUIRE_DATA(p);
+    FF_REQUIRE_FILE(p);
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
     EXPECT_EQ(total_triangles(*meshes), 576u);
@@ -117,7 +86,7 @@ TEST(GltfReal, FoxSkinnedGlb) {
 
 TEST(GltfReal, SintelBustPositionsOnly) {
     const fs::path p = data_dir() / "sintel_bust.glb";
-    REQUIRE_DATA(p);
+    FF_REQUIRE_FILE(p);
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
     EXPECT_EQ(total_triangles(*meshes), 5952u);
@@ -132,7 +101,7 @@ TEST(GltfReal, SintelBustPositionsOnly) {
 
 TEST(GltfReal, TeapotEmbeddedBuffer) {
     const fs::path p = data_dir() / "teapot.gltf";
-    REQUIRE_DATA(p);
+    FF_REQUIRE_FILE(p);
     auto meshes = load_gltf(p);
     ASSERT_TRUE(meshes) << meshes.error().message;
     EXPECT_EQ(total_triangles(*meshes), 9128u);
@@ -289,14 +258,14 @@ void expect_error(const Result<std::vector<Mesh>>& r, const fs::path& file, cons
 
 TEST(GltfErrors, MissingFile) {
     TempDir dir;
-    expect_error(load_gltf(dir.path / "nope.glb"), "nope.glb", "file");
+    expect_error(load_gltf(dir.path() / "nope.glb"), "nope.glb", "file");
 }
 
 TEST(GltfErrors, EmptyFileAndDirectory) {
     TempDir dir;
     expect_error(load_gltf(dir.write("empty.gltf", "")), "empty.gltf", "file");
-    fs::create_directories(dir.path / "d.gltf");
-    expect_error(load_gltf(dir.path / "d.gltf"), "d.gltf", "file");
+    fs::create_directories(dir.path() / "d.gltf");
+    expect_error(load_gltf(dir.path() / "d.gltf"), "d.gltf", "file");
 }
 
 TEST(GltfErrors, MalformedJson) {
@@ -449,7 +418,7 @@ TEST(GltfErrors, AccessorReusedManyTimesHitsTheDecodeBudget) {
 
 TEST(GltfErrors, BufferUriThatIsNotARegularFile) {
     TempDir dir;
-    fs::create_directories(dir.path / "folder");
+    fs::create_directories(dir.path() / "folder");
     for (const char* uri : {".", "/", "folder", "%00.bin", "folder/"}) {
         std::string text = triangle_gltf(R"([{"mesh": 0}])");
         text.replace(text.find(R"("uri": "tri.bin")"), 16, R"("uri": ")" + std::string(uri) + "\"");
@@ -467,7 +436,7 @@ TEST(GltfErrors, BufferUriThatIsNotARegularFile) {
 
 TEST(GltfErrors, MeshFileThatIsAFifoOrDevice) {
     TempDir dir;
-    fs::path fifo = dir.path / "pipe.glb";
+    fs::path fifo = dir.path() / "pipe.glb";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     auto r = load_gltf(fifo);
     expect_error(r, fifo, "file");

@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include "scene/generators.h"
 #include "scene/hair_file.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace ff;
+using ff::test::TempDir;
 
 namespace {
 
@@ -114,21 +114,6 @@ HairFile sample(bool thickness, bool transparency, bool color) {
     return h;
 }
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() /
-               ("ff_hair_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
-
 std::string error_of(const std::vector<uint8_t>& bytes, const std::string& name = "x.hair") {
     auto r = parse_hair_bytes(bytes, name);
     if (r) return "";
@@ -195,7 +180,7 @@ TEST(HairFile, RoundTripEveryFlagCombination) {
     for (int mask = 0; mask < 8; ++mask) {
         SCOPED_TRACE("mask " + std::to_string(mask));
         const HairFile in = sample(mask & 1, mask & 2, mask & 4);
-        const fs::path path = dir.path / ("rt" + std::to_string(mask) + ".hair");
+        const fs::path path = dir.path() / ("rt" + std::to_string(mask) + ".hair");
         auto w = write_hair_file(path, in);
         ASSERT_TRUE(w) << w.error().message;
         EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
@@ -417,7 +402,7 @@ TEST(HairFile, ReadMissingFileNamesIt) {
 
 TEST(HairFile, ReadNamesTheFileInErrors) {
     TempDir dir;
-    const fs::path path = dir.path / "short.hair";
+    const fs::path path = dir.path() / "short.hair";
     {
         std::ofstream o(path, std::ios::binary);
         o << "HAIR";
@@ -430,7 +415,7 @@ TEST(HairFile, ReadNamesTheFileInErrors) {
 
 TEST(HairFile, WriterRejectsUnrepresentableInputAndLeavesExistingFile) {
     TempDir dir;
-    const fs::path path = dir.path / "keep.hair";
+    const fs::path path = dir.path() / "keep.hair";
     ASSERT_TRUE(write_hair_file(path, sample(true, true, true)));
     const auto before = fs::file_size(path);
 
@@ -470,7 +455,7 @@ TEST(HairFile, WriterRejectsUnrepresentableInputAndLeavesExistingFile) {
 
 TEST(HairFile, WriteIntoMissingFolderFailsWithoutFile) {
     TempDir dir;
-    const fs::path path = dir.path / "no_such_dir" / "out.hair";
+    const fs::path path = dir.path() / "no_such_dir" / "out.hair";
     auto r = write_hair_file(path, sample(false, false, false));
     ASSERT_FALSE(r);
     EXPECT_NE(r.error().message.find("out.hair"), std::string::npos) << r.error().message;

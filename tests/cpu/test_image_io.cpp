@@ -1,5 +1,6 @@
 // Frame output: sRGB, straight vs premultiplied alpha, EXR exactness with Z, atomic writes.
 #include "io/image_io.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -17,26 +18,7 @@ namespace ff {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
-  public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("ff_test_image_io_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path& path() const { return path_; }
-    size_t entries() const { return size_t(std::distance(fs::directory_iterator(path_), fs::directory_iterator())); }
-
-  private:
-    fs::path path_;
-};
+using test::TempDir;
 
 FrameImage make_frame(uint32_t w, uint32_t h) {
     FrameImage f;

@@ -1,12 +1,12 @@
 // Scene file parsing: values, defaults, warnings, every class of error, path resolution, the default scene.
 #include "scene/scene.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -16,32 +16,7 @@ namespace ff {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh folder per test, removed afterwards, so tests can run in parallel and leave nothing behind.
-class TempDir {
-  public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("ff_test_scene_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path& path() const { return path_; }
-    fs::path write(const fs::path& rel, const std::string& text) const {
-        fs::path p = path_ / rel;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-  private:
-    fs::path path_;
-};
+using test::TempDir;
 
 void expect_vec(glm::vec3 v, float x, float y, float z) {
     EXPECT_FLOAT_EQ(v.x, x);

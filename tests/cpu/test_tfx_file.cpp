@@ -2,7 +2,6 @@
 // with a message when the shared data folder is absent).
 #include <bit>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -11,9 +10,11 @@
 #include <gtest/gtest.h>
 
 #include "scene/tfx_file.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace ff;
+using ff::test::data_dir;
 
 namespace {
 
@@ -84,13 +85,6 @@ void expect_synthetic(const StrandSet& s, uint32_t strands, uint32_t per_strand)
     for (uint32_t i = 0; i <= strands; ++i) ASSERT_EQ(s.first[i], i * per_strand);
     for (uint32_t i = 0; i < strands; ++i)
         for (uint32_t k = 0; k < per_strand; ++k) ASSERT_EQ(s.points[i * per_strand + k], synthetic_point(i, k));
-}
-
-fs::path data_dir() {
-    if (const char* d = std::getenv("FF_DATA_DIR"); d && *d) return d;
-    if (const char* src = std::getenv("FF_SOURCE_DIR"); src && *src) return fs::path(src) / ".." / "shared" / "data";
-    // This file is <source>/tests/cpu/test_tfx_file.cpp.
-    return fs::path(__FILE__).parent_path().parent_path().parent_path() / ".." / "shared" / "data";
 }
 
 }  // namespace
@@ -252,7 +246,7 @@ class RealTfxFiles : public ::testing::TestWithParam<RealTfx> {};
 TEST_P(RealTfxFiles, CountsAndGeometry) {
     const RealTfx& want = GetParam();
     const fs::path path = data_dir() / want.file;
-    if (!fs::exists(path)) GTEST_SKIP() << "sample data not found: " << path << " (set FF_DATA_DIR)";
+    FF_REQUIRE_FILE(path);
     auto r = read_tfx_file(path);
     ASSERT_TRUE(r) << r.error().message;
     const StrandSet& s = *r;

@@ -13,6 +13,7 @@
 #include "scene/shapes.h"
 #include "builders.h"
 #include "support.h"
+#include "test_support.h"
 
 namespace ff {
 namespace {
@@ -565,9 +566,8 @@ TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
     apply_placement(sphere, 1.0f, glm::vec3(-0.9f, 0.6f, 0.0f));
     b.mesh(sphere);
 
-    const char* data = std::getenv("FF_DATA_DIR");
-    std::filesystem::path teapot = data ? std::filesystem::path(data) / "teapot.gltf" : std::filesystem::path();
-    if (data && std::filesystem::exists(teapot)) {
+    const std::filesystem::path teapot = test::data_dir() / "teapot.gltf";
+    if (std::filesystem::exists(teapot)) {
         Scene ts;
         MeshDesc md;
         md.kind = ShapeKind::file;
@@ -584,7 +584,7 @@ TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
             b.mesh(m);
         }
     } else {
-        std::printf("FF_DATA_DIR/teapot.gltf not found: comparing without the teapot\n");
+        std::printf("%s not found: comparing without the teapot\n", teapot.c_str());
     }
     RenderSettings bvh = fast_settings(), rq = fast_settings();
     bvh.surfaces = SurfacePath::bvh;
