@@ -18,62 +18,13 @@ shared CPU are noisy: compare configurations measured in one run, as ratios.
 """
 import argparse
 import csv
-import json
 import os
 import subprocess
 import sys
 import tempfile
-import time
 
-
-def head_scene(strands, segments, width=1280, height=720, background_alpha=1):
-    """The dense-head scene (shared with bench_methods.py): strands x segments on a head, spot + fill."""
-    return {
-        "camera": {"eye": [0, 1.75, 2.9], "target": [0, 1.2, 0], "fov_y": 35, "width": width, "height": height},
-        "background": [0.55, 0.62, 0.7, background_alpha], "ambient": [0.08, 0.08, 0.08],
-        "lights": [
-            {"type": "spot", "position": [1.2, 3.0, 1.6], "direction": [-1.2, -1.6, -1.6], "cone_deg": 25,
-             "color": [1, 0.97, 0.92], "intensity": 1.8},
-            {"type": "directional", "direction": [-0.6, -0.4, -0.7], "color": [0.85, 0.9, 1], "intensity": 0.35}],
-        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.5, 0.48, 0.45]},
-                   {"shape": "sphere", "radius": 0.3, "translate": [0, 1.4, 0], "color": [0.75, 0.55, 0.45]}],
-        "hair": [{"generator": "scalp", "seed": 1, "count": strands, "segments": segments, "length": 0.55,
-                  "wave": 0.004, "curl_period": 0.25, "fall": 0.95, "sphere": {"center": [0, 1.4, 0], "radius": 0.3},
-                  "coverage_deg": 100, "thickness": 0.0008, "diffuse": [0.16, 0.09, 0.045],
-                  "specular": [0.22, 0.19, 0.16], "shininess": 60, "shift_deg": 4}],
-    }
-
-
-def mesh_scene():
-    return {
-        "camera": {"eye": [0, 1.6, 3.2], "target": [0, 0.9, 0], "fov_y": 40, "width": 1280, "height": 720},
-        "background": [0.55, 0.62, 0.7, 1], "ambient": [0.08, 0.08, 0.08],
-        "lights": [
-            {"type": "directional", "direction": [-0.4, -1, -0.3], "color": [1, 1, 1], "intensity": 1},
-            {"type": "spot", "position": [2, 3, 2], "direction": [-2, -2.1, -2], "cone_deg": 30,
-             "color": [1, 0.9, 0.8], "intensity": 0.8}],
-        # 4 * 158^2 ~ 100K triangles.
-        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.5, 0.48, 0.45]},
-                   {"shape": "sphere", "radius": 0.8, "subdivisions": 158, "translate": [0, 0.9, 0],
-                    "color": [0.7, 0.7, 0.75]}],
-    }
-
-
-def run(binary, scene, args, frames, workdir, name):
-    path = os.path.join(workdir, name + ".json")
-    with open(path, "w") as f:
-        json.dump(scene, f)
-    stats = os.path.join(workdir, name + ".stats.json")
-    cmd = [binary, path, "-o", os.path.join(workdir, name + ".png"), "--frames", str(frames), "--stats", stats,
-           "-q"] + args
-    print("running", " ".join(cmd[1:]), file=sys.stderr, flush=True)
-    t0 = time.monotonic()
-    subprocess.run(cmd, check=True)
-    process_ms = 1000.0 * (time.monotonic() - t0)
-    with open(stats) as f:
-        s = json.load(f)
-    s["process_ms"] = process_ms
-    return s
+from benchlib.runner import run_stats
+from benchlib.scenes import head, mesh_scene
 
 
 def main():
@@ -86,14 +37,14 @@ def main():
     binary = os.path.join(a.build, "apps", "filiform-render")
     configs = []
     if a.quick:
-        configs.append(("hair1k", head_scene(1000, 8), ["--width", "160", "--height", "90", "--shadow-res", "256"]))
+        configs.append(("hair1k", head(1000, 8), ["--width", "160", "--height", "90", "--shadow-res", "256"]))
     else:
         m = mesh_scene()
         configs += [("mesh100k_bvh", m, ["--surfaces", "bvh", "--shadow-cache", "off"]),
                     ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
-        light, dense, mask = head_scene(10000, 32), head_scene(50000, 32), ["--visibility", "mask"]
+        light, dense, mask = head(10000, 32), head(50000, 32), ["--visibility", "mask"]
         configs += [("hair10k", light, full), ("hair10k_mask", light, full + mask),
                     ("hair50k", dense, full), ("hair50k_mask", dense, full + mask),
                     ("hair50k_lod", dense, ["--shadow-cache", "off"]),
@@ -104,7 +55,7 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         for name, scene, args in configs:
             try:
-                s = run(binary, scene, args, 1 if "_oneshot" in name else a.frames,
+                s = run_stats(binary, scene, args, 1 if "_oneshot" in name else a.frames,
                         work, name)
             except subprocess.CalledProcessError as e:
                 print(f"{name}: failed ({e})", file=sys.stderr)

@@ -13,8 +13,10 @@ import glob
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench_methods as bm  # noqa: E402
+from benchlib.files import read_exr, write_csv
+from benchlib.metrics import FlipMetric, errors
+from benchlib.runner import Renderer, reference
+from benchlib.scenes import grass_scene, head_scene
 
 
 def main():
@@ -28,30 +30,30 @@ def main():
     ap.add_argument("--scenes", default="head,grass", help="comma-separated: head, grass")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    r = bm.Renderer(a.build, os.path.join(a.out, "work"), a.frames, snapshot=os.path.join(a.out, "snapshot"))
-    metric = bm.FlipMetric()
+    r = Renderer(a.build, os.path.join(a.out, "work"), a.frames, snapshot=os.path.join(a.out, "snapshot"))
+    metric = FlipMetric()
     rows = []
-    scenes = {"head": bm.head_scene, "grass": bm.grass_scene}
+    scenes = {"head": head_scene, "grass": grass_scene}
     for name in a.scenes.split(","):
         if name not in scenes:
             raise SystemExit(f"bench_dom: unknown scene '{name}' (head, grass)")
         scene = scenes[name](a.scale)
         cached = sorted(glob.glob(os.path.join(a.ref_dir, f"{name}_spp{a.ref_spp}_*.exr")), key=os.path.getmtime)
-        cached = [c for c in cached if bm.read_exr(c)["A"].shape == (scene["camera"]["height"], scene["camera"]["width"])]
+        cached = [c for c in cached if read_exr(c)["A"].shape == (scene["camera"]["height"], scene["camera"]["width"])]
         if cached:
-            ref = bm.read_exr(cached[-1])
+            ref = read_exr(cached[-1])
         else:
-            ref, _ = bm.reference(r, scene, name, a.ref_spp, os.path.join(a.out, "ref"))
+            ref, _ = reference(r, scene, name, a.ref_spp, os.path.join(a.out, "ref"))
         for mode in ("none", "binary", "dom"):
             for lod in ("on", "off"):
                 stats, img = r.render(scene, ["--hair-shadows", mode, "--lod", lod], f"{name}_{mode}_lod{lod}")
-                err = bm.errors(ref, img, metric)
+                err = errors(ref, img, metric)
                 row = {"scene": name, "hair_shadows": mode, "lod": lod, "frame_ms": round(stats["wall_ms"], 1),
                        "flip": round(err["flip"], 5), "rmse": round(err["rmse"], 5),
                        "passes": ";".join(f"{k}={v:.1f}" for k, v in stats["passes_ms"].items())}
                 rows.append(row)
                 print("  ".join(f"{k}={v}" for k, v in row.items()), flush=True)
-    bm.write_csv(os.path.join(a.out, "dom.csv"), rows, list(rows[0].keys()))
+    write_csv(os.path.join(a.out, "dom.csv"), rows, list(rows[0].keys()))
     return 0
 
 

@@ -7,7 +7,7 @@ For each distance: GPU milliseconds per frame (medians of frames 2..N) with `--l
 and the FLIP of the LOD image against the full-detail image of the same method (the change LOD makes).
 Then a slow dolly-out (8 frames from 3x to 3.5x distance): flicker = mean |frame-to-frame change| of
 the LOD sequence minus that of the full-detail sequence (LOD must not add popping).
-Writes OUT/lod.csv and OUT/lod.png. Uses tools/bench_methods.py's scenes, runner and FLIP.
+Writes OUT/lod.csv and OUT/lod.png. Uses benchlib's scenes, runner and FLIP (those of bench_methods.py).
 """
 import argparse
 import copy
@@ -17,9 +17,10 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench_methods as bm  # noqa: E402
-import flip  # noqa: E402
+from benchlib.files import write_csv
+from benchlib.metrics import FlipMetric, srgb
+from benchlib.runner import Renderer
+from benchlib.scenes import head_scene
 
 
 def at_distance(scene, factor):
@@ -28,10 +29,6 @@ def at_distance(scene, factor):
     eye, target = np.array(s["camera"]["eye"], float), np.array(s["camera"]["target"], float)
     s["camera"]["eye"] = list(target + (eye - target) * factor)
     return s
-
-
-def srgb(img):
-    return flip.linear_to_srgb(bm.composite(img)[0])
 
 
 def main():
@@ -43,9 +40,9 @@ def main():
     ap.add_argument("--dolly-frames", type=int, default=8)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    r = bm.Renderer(a.build, os.path.join(a.out, "work"), a.frames, snapshot=os.path.join(a.out, "snapshot"))
-    metric = bm.FlipMetric()
-    base = bm.head_scene(a.scale)
+    r = Renderer(a.build, os.path.join(a.out, "work"), a.frames, snapshot=os.path.join(a.out, "snapshot"))
+    metric = FlipMetric()
+    base = head_scene(a.scale)
     rows = []
     for factor in (1, 3, 10):
         scene = at_distance(base, factor)
@@ -76,7 +73,7 @@ def main():
     added = flick["on"] - flick["off"]
     print(f"dolly-out flicker: full detail {flick['off']:.5f}, lod {flick['on']:.5f}, added {added:+.5f}", flush=True)
 
-    bm.write_csv(os.path.join(a.out, "lod.csv"), rows, list(rows[0].keys()))
+    write_csv(os.path.join(a.out, "lod.csv"), rows, list(rows[0].keys()))
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -23,16 +23,15 @@ Writes OUT/results.csv and OUT/chart.png (FLIP against GPU time, log-log, Pareto
           and shadow-buffer resolution, for every method: OUT/sweep_*.png and OUT/sweeps.csv.
 --flicker an 8-frame sequence with sub-pixel camera motion; flicker = mean |frame-to-frame change| of
           a method minus that of the reference sequence: OUT/flicker.png and OUT/flicker.csv.
---smoke   one tiny scene (64x48), a few methods, reference at 16 spp; checks the CSV's columns and that
-          the reference converges (RMSE against 64 spp falls from 1 to 4 to 16 spp); exit 1 otherwise.
+--smoke   one tiny scene (64x48), a few methods, reference at 16 spp; checks the CSV's columns, that
+          the reference converges (RMSE against 64 spp falls from 1 to 4 to 16 spp) and that the tools'
+          scripts import benchlib and not each other (benchlib/layout.py); exit 1 otherwise.
 """
 import argparse
 import csv
 import json
 import math
 import os
-import re
-import struct
 import subprocess
 import sys
 import time
@@ -40,161 +39,19 @@ import zlib
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench  # noqa: E402  (tools/bench.py: the shared head scene)
-import flip  # noqa: E402  (tools/flip.py)
+from benchlib.files import write_csv
+from benchlib.layout import import_problems
+from benchlib.metrics import FlipMetric, composite, errors, rmse_linear
+from benchlib.runner import Renderer, reference
+from benchlib.scenes import bench_scenes, smoke_scene, sweep_scene, sweep_scenes
 
 COLUMNS = ["scene", "method", "setting", "gpu_ms", "wall_ms", "peak_mem_MiB", "rmse", "psnr", "alpha_rmse", "flip",
            "width", "height", "fragments", "pixel_overflow", "pool_overflow", "pool_MiB", "bands", "passes", "note",
            "rmse_mitsuba", "alpha_rmse_mitsuba", "flip_mitsuba"]
 
-FULL_W, FULL_H = 1280, 720
-
 
 # ----------------------------------------------------------------------------------------------------------
-# Reading the renderer's EXR output (scanline, NONE / ZIPS / ZIP compression, FLOAT or HALF channels).
-
-def read_exr(path):
-    """Returns a dict channel name -> H x W float32 array for the scanline EXRs filiform writes."""
-    with open(path, "rb") as f:
-        data = f.read()
-    if struct.unpack_from("<I", data, 0)[0] != 20000630:
-        raise ValueError(f"{path}: not an OpenEXR file")
-    pos, header = 8, {}
-    while data[pos] != 0:
-        end = data.index(b"\0", pos)
-        name = data[pos:end].decode()
-        tend = data.index(b"\0", end + 1)
-        size = struct.unpack_from("<i", data, tend + 1)[0]
-        header[name] = data[tend + 5:tend + 5 + size]
-        pos = tend + 5 + size
-    pos += 1
-    channels, cpos, raw = [], 0, header["channels"]
-    while raw[cpos] != 0:
-        end = raw.index(b"\0", cpos)
-        ptype = struct.unpack_from("<i", raw, end + 1)[0]
-        channels.append((raw[cpos:end].decode(), ptype))
-        cpos = end + 17
-    xmin, ymin, xmax, ymax = struct.unpack("<4i", header["dataWindow"])
-    width, height = xmax - xmin + 1, ymax - ymin + 1
-    compression = header["compression"][0]
-    lines_per_block = {0: 1, 2: 1, 3: 16}.get(compression)
-    if lines_per_block is None:
-        raise ValueError(f"{path}: EXR compression {compression} not supported (NONE, ZIPS, ZIP are)")
-    dtypes = {1: np.float16, 2: np.float32}
-    nblocks = (height + lines_per_block - 1) // lines_per_block
-    offsets = struct.unpack_from(f"<{nblocks}Q", data, pos)
-    out = {name: np.zeros((height, width), np.float32) for name, _ in channels}
-    for off in offsets:
-        y0, size = struct.unpack_from("<ii", data, off)
-        block = data[off + 8:off + 8 + size]
-        lines = min(lines_per_block, ymax + 1 - y0)
-        expected = lines * width * sum(np.dtype(dtypes[t]).itemsize for _, t in channels)
-        if compression != 0 and size < expected:
-            block = _unzip_exr(block)
-        cursor = 0
-        for line in range(lines):
-            for name, ptype in channels:
-                n = width * np.dtype(dtypes[ptype]).itemsize
-                out[name][y0 - ymin + line] = np.frombuffer(block[cursor:cursor + n], dtypes[ptype])
-                cursor += n
-    return out
-
-
-def _unzip_exr(block):
-    """EXR's ZIP: zlib, then undo the byte predictor and the two-halves interleave."""
-    t = np.frombuffer(zlib.decompress(block), np.uint8).astype(np.int64)
-    t[1:] -= 128
-    t = (np.cumsum(t) & 0xFF).astype(np.uint8)
-    half = (len(t) + 1) // 2
-    out = np.empty_like(t)
-    out[0::2] = t[:half]
-    out[1::2] = t[half:]
-    return out.tobytes()
-
-
-# ----------------------------------------------------------------------------------------------------------
-# Scenes. Every scene is rendered over a transparent background (alpha is measured); the colour metrics
-# composite the premultiplied result over BACKGROUND.
-
-BACKGROUND = [0.55, 0.62, 0.7]
-
-
-def _camera(eye, target, fov, scale):
-    return {"eye": eye, "target": target, "fov_y": fov, "width": round(FULL_W * scale), "height": round(FULL_H * scale)}
-
-
-def wisps_scene(scale, count=300):
-    """Sparse long wisps: a few hundred long, curly strands on a small hidden sphere, no ground."""
-    return {
-        "camera": _camera([0, 1.2, 2.2], [0, 1.05, 0], 35, scale),
-        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
-        "lights": [
-            {"type": "spot", "position": [1.4, 2.8, 1.8], "direction": [-1.4, -1.7, -1.8], "cone_deg": 30,
-             "color": [1, 0.97, 0.92], "intensity": 1.8},
-            {"type": "directional", "direction": [0.6, -0.3, -0.7], "color": [0.85, 0.9, 1], "intensity": 0.4}],
-        "meshes": [{"shape": "sphere", "radius": 0.12, "translate": [0, 1.45, 0], "color": [0.3, 0.3, 0.32]}],
-        "hair": [{"generator": "scalp", "seed": 3, "count": count, "segments": 64, "length": 0.9, "curl": 0.03,
-                  "curl_period": 0.2, "wave": 0.01, "fall": 0.8, "sphere": {"center": [0, 1.45, 0], "radius": 0.12},
-                  "coverage_deg": 120, "thickness": 0.0012, "diffuse": [0.45, 0.3, 0.12],
-                  "specular": [0.3, 0.27, 0.22], "shininess": 60, "shift_deg": 4}],
-    }
-
-
-def head_scene(scale, count=50000, segments=32):
-    """The dense head of tools/bench.py (50K strands x 32 segments, spot + directional light), over a
-    transparent background."""
-    return bench.head_scene(count, segments, round(FULL_W * scale), round(FULL_H * scale), background_alpha=0)
-
-
-def sun(elevation_deg, azimuth_deg=35.0):
-    """Direction a directional light travels for a sun at the given elevation above the horizon."""
-    e, a = math.radians(elevation_deg), math.radians(azimuth_deg)
-    return [-math.cos(e) * math.sin(a), -math.sin(e), -math.cos(e) * math.cos(a)]
-
-
-def grass_scene(scale, elevation_deg=10.0):
-    """Grass under a low sun: 40K blades on a 4 x 4 patch, a directional light ~10 degrees up."""
-    return {
-        "camera": _camera([0, 0.55, 2.6], [0, 0.1, 0], 40, scale),
-        "background": BACKGROUND + [0], "ambient": [0.1, 0.1, 0.1],
-        "lights": [{"type": "directional", "direction": sun(elevation_deg), "color": [1, 0.9, 0.75], "intensity": 1.6},
-                   {"type": "directional", "direction": [0.3, -1, 0.2], "color": [0.6, 0.7, 0.9], "intensity": 0.25}],
-        "meshes": [{"shape": "plane", "size": [24, 24], "color": [0.35, 0.3, 0.22]}],
-        "hair": [{"generator": "grass", "seed": 5, "count": 40000, "segments": 6, "size": [4, 4], "center": [0, 0, 0],
-                  "height": 0.25, "height_jitter": 0.4, "bend": 0.4, "thickness": 0.004, "diffuse": [0.18, 0.35, 0.08],
-                  "specular": [0.12, 0.14, 0.08], "shininess": 25, "shift_deg": 2}],
-    }
-
-
-def fox_scene(scale, data_dir):
-    """Fur on the glTF fox (Fox.glb from the shared data folder), as in scenes/fox_fur.json."""
-    return {
-        "camera": _camera([140, 90, 160], [0, 35, 0], 35, scale),
-        "background": BACKGROUND + [0], "ambient": [0.1, 0.1, 0.1],
-        "lights": [
-            {"type": "spot", "position": [120, 220, 120], "direction": [-120, -190, -120], "cone_deg": 28,
-             "color": [1, 0.96, 0.9], "intensity": 1.6},
-            {"type": "directional", "direction": [0.5, -0.6, -0.6], "color": [0.8, 0.85, 1], "intensity": 0.35}],
-        "meshes": [{"file": os.path.join(data_dir, "Fox.glb"), "color": [0.75, 0.42, 0.2]},
-                   {"shape": "plane", "size": [1200, 1200], "color": [0.45, 0.5, 0.4]}],
-        "hair": [{"generator": "fur", "mesh": 0, "seed": 7, "count": 60000, "segments": 4, "length": 4.0, "bend": 0.35,
-                  "thickness": 0.12, "diffuse": [0.5, 0.26, 0.1], "specular": [0.15, 0.12, 0.1], "shininess": 30,
-                  "shift_deg": 3}],
-    }
-
-
-def curtain_scene(scale, folder):
-    """Mitsuba's scene (tools/mitsuba_check.py): a curtain of 400 wavy strands under one directional
-    light, no ambient, no meshes, so that Mitsuba 3 renders exactly the same lighting."""
-    import mitsuba_check as mc
-    os.makedirs(folder, exist_ok=True)
-    hair = os.path.abspath(os.path.join(folder, "curtain.hair"))
-    mc.write_hair(hair, mc.curtain())
-    s = mc.engine_scene(hair, round(FULL_W * scale), round(FULL_H * scale))
-    s["background"] = BACKGROUND + [0]
-    return s
-
+# The second reference: Mitsuba 3, run as `mitsuba_check.py --render` in a Python that has it.
 
 def _file_crc(path, crc=0):
     with open(path, "rb") as f:
@@ -320,64 +177,6 @@ def _suffixed(err):
     return {f"{k}_mitsuba": (round(v, 6) if math.isfinite(v) else v) for k, v in err.items() if k != "psnr"}
 
 
-def spheres_scene(scale):
-    """A mesh-only check of the two references (tools/mitsuba_check.py --scene spheres): spheres on a plane
-    under a directional and a spot light (its cone's hard edge crosses the plane and a sphere), ambient."""
-    return {
-        "camera": _camera([0.4, 1.3, 3.0], [0, 0.5, 0], 40, scale),
-        "background": BACKGROUND + [0], "ambient": [0.08, 0.08, 0.08],
-        "lights": [
-            {"type": "directional", "direction": [-0.5, -1, -0.3], "color": [1, 1, 1], "intensity": 0.6},
-            {"type": "spot", "position": [1.5, 2.5, 1.5], "direction": [-1.6, -2.4, -1.4], "cone_deg": 20,
-             "color": [1, 0.9, 0.8], "intensity": 1.2}],
-        "meshes": [{"shape": "plane", "size": [6, 6], "color": [0.5, 0.48, 0.45]},
-                   {"shape": "sphere", "radius": 0.5, "subdivisions": 32, "translate": [-0.2, 0.5, 0],
-                    "color": [0.7, 0.3, 0.25]},
-                   {"shape": "sphere", "radius": 0.25, "subdivisions": 24, "translate": [0.7, 0.25, 0.4],
-                    "color": [0.3, 0.5, 0.7]}],
-    }
-
-
-def bench_scenes(scale, folder, sweeps=False, extra=False, data_dir=None, log=True):
-    """The bench's scenes as [(name, scene dict)]: wisps, head, grass, fox (when Fox.glb exists), curtain;
-    with sweeps, every sweep point (sweep_<sweep>_<value>, sweep_base) at the same scale; with extra, the
-    mesh-only check scene (spheres)."""
-    out = [("wisps", wisps_scene(scale)), ("head", head_scene(scale)), ("grass", grass_scene(scale))]
-    dd = data_dir or data_dir_default()
-    if os.path.exists(os.path.join(dd, "Fox.glb")):
-        out.append(("fox", fox_scene(scale, os.path.abspath(dd))))
-    elif log:
-        print(f"bench_methods: skipping the fox scene: no Fox.glb in {dd}", file=sys.stderr)
-    out.append(("curtain", curtain_scene(scale, os.path.join(folder, "curtain"))))
-    if sweeps:
-        base, sw, _ = sweep_scenes(scale)
-        out.append(("sweep_base", base))
-        for sweep, points in sw.items():
-            out += [(f"sweep_{sweep}_{v}", sc) for v, sc in points]
-    if extra:
-        out.append(("spheres", spheres_scene(scale)))
-        # The curtain half transparent (stochastic opacity) under a hard-edged spot across it, with hair ambient.
-        c = json.loads(json.dumps(dict(out)["curtain"]))
-        c["hair"][0].update(transparency=0.5, ambient=[0.03, 0.03, 0.03])
-        c["lights"].append({"type": "spot", "position": [0.8, 1.9, 1.2], "direction": [-0.8, -0.7, -1.2],
-                            "cone_deg": 12, "color": [1, 0.9, 0.8], "intensity": 1.5})
-        out.append(("curtain_spot", c))
-    return out
-
-
-def smoke_scene():
-    """A tiny head (64 x 48, 600 strands x 8 segments) for the test suite."""
-    s = head_scene(1.0, count=600, segments=8)
-    s["camera"].update(width=64, height=48)
-    s["hair"][0]["thickness"] = 0.004
-    return s
-
-
-def data_dir_default():
-    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    return os.environ.get("FF_DATA_DIR", os.path.join(here, "..", "shared", "data"))
-
-
 # ----------------------------------------------------------------------------------------------------------
 # Methods and settings: (method label, setting label, CLI arguments).
 
@@ -411,167 +210,7 @@ def sweep_configs():
 
 
 # ----------------------------------------------------------------------------------------------------------
-# Running the renderer.
-
-class Renderer:
-    """Runs filiform-render on scene dicts in a work folder and reads back stats and images."""
-
-    def __init__(self, build, work, frames, validation=False, snapshot=None):
-        """snapshot: a folder to copy the renderer and its SPIR-V into first, so that a rebuild of
-        `build` during a long bench cannot mix two versions (the copy runs with FF_SHADER_DIR set)."""
-        self.binary = os.path.join(build, "apps", "filiform-render")
-        if not os.access(self.binary, os.X_OK):
-            raise SystemExit(f"bench_methods: no renderer at {self.binary} (build it, or pass --build)")
-        self.env = dict(os.environ)
-        self.version = "build"
-        if snapshot:
-            self.binary, shader_dir, self.version = _snapshot(build, snapshot)
-            self.env["FF_SHADER_DIR"] = shader_dir
-        self.work, self.frames, self.validation = work, frames, validation
-        os.makedirs(work, exist_ok=True)
-        self.has_time = os.access("/usr/bin/time", os.X_OK)
-
-    def render(self, scene, args, name, frames=None, out=None, _retried=False):
-        """Renders; returns (stats dict with peak_mem_MiB added, image dict from the EXR)."""
-        path = os.path.join(self.work, name + ".json")
-        with open(path, "w") as f:
-            json.dump(scene, f)
-        stats_path = os.path.join(self.work, name + ".stats.json")
-        out = out or os.path.join(self.work, name + ".exr")
-        cmd = [self.binary, path, "-o", out, "--frames", str(frames or self.frames), "--stats", stats_path, "-q"]
-        cmd += list(args)
-        if "raytrace" not in args and "--shadow-cache" not in args:
-            # Time whole frames: shadow buffers remade every frame, as for moving hair (the renderer
-            # keeps them between frames of a static scene by default).
-            cmd += ["--shadow-cache", "off"]
-        if self.validation:
-            cmd.append("--validation")
-        timed = (["/usr/bin/time", "-v"] + cmd) if self.has_time else cmd
-        t0 = time.time()
-        p = subprocess.run(timed, capture_output=True, text=True, env=self.env)
-        if p.returncode != 0 and "terminated by signal" in p.stderr:
-            # An intermittent crash of the renderer (seen once in ~300 runs, not reproducible): retry once.
-            print(f"  {name}: renderer crashed ({p.stderr.strip().splitlines()[0]}); retrying", file=sys.stderr)
-            t0 = time.time()
-            p = subprocess.run(timed, capture_output=True, text=True, env=self.env)
-        if p.returncode != 0:
-            raise RuntimeError(f"{name}: filiform-render exited {p.returncode}: {p.stderr.strip()[-2000:]}")
-        with open(stats_path) as f:
-            stats = json.load(f)
-        if _lost_fragments(stats, args) and not _retried:
-            # An intermittent renderer fault: the strand pass stores no fragment at all (max_list reads
-            # 2^23) and the hair vanishes from the image. Render again once; the stats keep a note.
-            print(f"  {name}: renderer stored no hair fragments (max_list {stats.get('max_list')}); retrying",
-                  file=sys.stderr, flush=True)
-            stats, img = self.render(scene, args, name, frames, out, _retried=True)
-            stats["note"] = "retried: first run lost all fragments"
-            return stats, img
-        if _lost_fragments(stats, args):
-            stats["note"] = "renderer lost all hair fragments (twice)"
-        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
-        stats["peak_mem_MiB"] = round(int(m.group(1)) / 1024.0, 1) if m else float("nan")
-        stats["process_s"] = time.time() - t0
-        return stats, read_exr(out)
-
-
-def _snapshot(build, folder):
-    """Copies apps/filiform-render and shaders/*.spv from build into folder; returns (binary, shader
-    folder, a short content hash naming this version of the renderer)."""
-    import hashlib
-    import shutil
-    shaders = os.path.join(folder, "shaders")
-    os.makedirs(shaders, exist_ok=True)
-    os.makedirs(os.path.join(folder, "apps"), exist_ok=True)
-    h = hashlib.sha256()
-    binary = os.path.join(folder, "apps", "filiform-render")
-    shutil.copy2(os.path.join(build, "apps", "filiform-render"), binary + ".tmp")
-    os.replace(binary + ".tmp", binary)
-    with open(binary, "rb") as f:
-        h.update(f.read())
-    src = os.path.join(build, "shaders")
-    for name in sorted(os.listdir(src)):
-        if name.endswith(".spv"):
-            shutil.copy2(os.path.join(src, name), os.path.join(shaders, name))
-            with open(os.path.join(shaders, name), "rb") as f:
-                h.update(name.encode() + f.read())
-    return binary, shaders, h.hexdigest()[:10]
-
-
-def _lost_fragments(stats, args):
-    """True when a rasterising hair method produced no fragment although the scene has strands."""
-    if "raytrace" in args or "--no-hair" in args or not stats.get("strands"):
-        return False
-    return stats.get("fragments", 0) == 0 or stats.get("max_list", 0) >= 1 << 23
-
-
-# ----------------------------------------------------------------------------------------------------------
-# Errors.
-
-class FlipMetric:
-    """Mean LDR-FLIP: the flip_evaluator package when importable, else tools/flip.py."""
-
-    def __init__(self, prefer_package=True):
-        self.package = None
-        if prefer_package:
-            try:
-                import flip_evaluator
-                self.package = flip_evaluator
-            except ImportError:
-                pass
-        self.name = "flip_evaluator" if self.package else "tools/flip.py"
-
-    def __call__(self, ref_srgb, test_srgb):
-        if self.package:
-            _, mean, _ = self.package.evaluate(ref_srgb.astype(np.float32), test_srgb.astype(np.float32), "LDR",
-                                               inputsRGB=True, applyMagma=False)
-            return float(mean)
-        return flip.flip_mean(ref_srgb, test_srgb)
-
-
-def composite(img):
-    """Linear RGB of a premultiplied image over BACKGROUND (H x W x 3, float64) and its alpha."""
-    a = img["A"].astype(np.float64)
-    rgb = np.stack([img[c] for c in "RGB"], -1).astype(np.float64)
-    return rgb + (1.0 - a)[..., None] * np.asarray(BACKGROUND), a
-
-
-def errors(ref, test, flip_metric):
-    """rmse, psnr, alpha_rmse, flip of a test image against the reference (EXR channel dicts)."""
-    rc, ra = composite(ref)
-    tc, ta = composite(test)
-    mse = float(np.mean((rc - tc) ** 2))
-    rmse = math.sqrt(mse)
-    psnr = 10 * math.log10(1.0 / mse) if mse > 0 else float("inf")
-    alpha_rmse = math.sqrt(float(np.mean((ra - ta) ** 2)))
-    f = flip_metric(flip.linear_to_srgb(rc), flip.linear_to_srgb(tc)) if flip_metric else float("nan")
-    return {"rmse": rmse, "psnr": psnr, "alpha_rmse": alpha_rmse, "flip": f}
-
-
-def rmse_linear(a, b):
-    return math.sqrt(float(np.mean((composite(a)[0] - composite(b)[0]) ** 2)))
-
-
-# ----------------------------------------------------------------------------------------------------------
 # The bench.
-
-def reference(renderer, scene, name, spp, cache_dir):
-    """The scene's reference image (raytrace at spp), cached by scene content and spp."""
-    os.makedirs(cache_dir, exist_ok=True)
-    key = zlib.crc32((json.dumps(scene, sort_keys=True) + renderer.version).encode()) & 0xFFFFFFFF
-    path = os.path.join(cache_dir, f"{name}_spp{spp}_{key:08x}.exr")
-    meta = path + ".json"
-    if os.path.exists(path) and os.path.exists(meta):
-        with open(meta) as f:
-            return read_exr(path), json.load(f)
-    print(f"  reference {name}: raytrace {spp} spp ...", file=sys.stderr, flush=True)
-    stats, img = renderer.render(scene, ["--method", "raytrace", "--spp", str(spp)], f"ref_{name}", frames=1,
-                                 out=path + ".tmp.exr")
-    os.replace(path + ".tmp.exr", path)
-    with open(meta, "w") as f:
-        json.dump(stats, f)
-    print(f"    {stats['gpu_ms'] / 1000:.1f} s", file=sys.stderr, flush=True)
-    return img, stats
-
 
 def row_for(scene_name, method, setting, stats, err):
     passes = ";".join(f"{k}={v:.1f}" for k, v in stats.get("passes_ms", {}).items())
@@ -592,15 +231,6 @@ def frames_for(args, default):
         spp = int(args[args.index("--spp") + 1]) if "--spp" in args else 16
         return max(2, default) if spp <= 4 else 2
     return default
-
-
-def write_csv(path, rows, columns):
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, path)
 
 
 def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric, mitsuba=None, mitsuba_spp=None,
@@ -643,36 +273,6 @@ def run_bench(renderer, scenes, configs, ref_spp, out, flip_metric, mitsuba=None
 
 # ----------------------------------------------------------------------------------------------------------
 # Sweeps and flicker.
-
-def projected_px(thickness, distance, fov_deg, height):
-    """Projected width in pixels of a strand of the given diameter at a distance, for a camera."""
-    return thickness / (2 * distance * math.tan(math.radians(fov_deg) / 2)) * height
-
-
-def sweep_scene(scale, thickness=0.0008, count=6000, elevation=None, segments=24):
-    """The sweeps' simple scene: a head of `count` strands, fixed camera; optionally a sun at `elevation`."""
-    s = head_scene(scale, count=count, segments=segments)
-    s["hair"][0]["thickness"] = thickness
-    if elevation is not None:
-        s["lights"] = [{"type": "directional", "direction": sun(elevation, 20.0), "color": [1, 0.95, 0.85],
-                        "intensity": 1.6}]
-    return s
-
-
-def sweep_scenes(scale):
-    """The sweeps' scenes: (base scene, {sweep: [(value, scene)]}, camera-to-head distance)."""
-    base = sweep_scene(scale)
-    cam = base["camera"]
-    distance = math.dist(cam["eye"], [0, 1.4, 0])  # camera to the head's centre
-    target_px = [0.02, 0.05, 0.1, 0.25, 0.5, 1, 2, 4, 8]
-    sweeps = {
-        "thickness": [(px, sweep_scene(scale, thickness=px * 2 * distance * math.tan(math.radians(cam["fov_y"]) / 2)
-                                       / cam["height"])) for px in target_px],
-        "density": [(n, sweep_scene(scale, count=n)) for n in (500, 2000, 8000, 32000)],
-        "light_elevation": [(e, sweep_scene(scale, elevation=e)) for e in (2, 5, 10, 30, 60)],
-    }
-    return base, sweeps, distance
-
 
 SWEEP_NAMES = ("thickness", "density", "light_elevation", "shadow_res")
 
@@ -778,7 +378,8 @@ def run_smoke(renderer, out, flip_metric):
     scene = smoke_scene()
     configs = [c for c in main_configs(rt_spps=(1, 4)) if c[0] in ("blend", "zbuffer", "wboit", "raytrace")]
     rows = run_bench(renderer, [("smoke", scene)], configs, 16, out, flip_metric)
-    failures = []
+    # The scripts' import rule (no script imports another; no cycle in benchlib), kept by the test suite.
+    failures = import_problems(os.path.dirname(os.path.abspath(__file__)))
     with open(os.path.join(out, "results.csv")) as f:
         reader = csv.DictReader(f)
         missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
@@ -849,7 +450,7 @@ def main():
     if a.smoke:
         return run_smoke(renderer, a.out, flip_metric)
 
-    import plots  # tools/plots.py (matplotlib)
+    from benchlib import plots  # matplotlib: loaded only where charts are drawn
     mitsuba = None
     if not a.no_mitsuba:
         mitsuba = MitsubaRefs(a.build, os.path.join(a.out, "ref"), python=a.mitsuba_python)

@@ -17,8 +17,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench  # noqa: E402  (the head scene and the runner)
+from benchlib.runner import run_stats
+from benchlib.scenes import head
 
 STRANDS = [10000, 25000, 50000, 100000]
 RESOLUTIONS = [(640, 360), (1280, 720), (3840, 2160)]
@@ -47,7 +47,7 @@ def main():
         for w, h in RESOLUTIONS:
             for n in STRANDS:
                 name = f"{vis}_{n // 1000}k_{w}x{h}"
-                s = bench.run(binary, bench.head_scene(n, 32, w, h), ["--visibility", vis, "--shadow-cache", "on"],
+                s = run_stats(binary, head(n, 32, w, h), ["--visibility", vis, "--shadow-cache", "on"],
                               a.frames, work, name)
                 rows.append({"visibility": vis, "strands": n, "width": w, "height": h, "pixels": w * h,
                              "segments": s["lod"]["segments"], "frame_ms": s["wall_ms"], "hair_ms": hair_ms(s),

@@ -38,53 +38,12 @@ import time
 
 import numpy as np
 
+from benchlib.metrics import FlipMetric, composite, errors, srgb
+from benchlib.runner import Renderer
+from benchlib.scenes import bench_scenes
+
 if "DRJIT_LIBLLVM_PATH" not in os.environ and os.path.exists("/usr/lib/x86_64-linux-gnu/libLLVM-19.so"):
     os.environ["DRJIT_LIBLLVM_PATH"] = "/usr/lib/x86_64-linux-gnu/libLLVM-19.so"
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-
-# The curtain (a bench scene): wavy strands under one directional light, no ambient, no meshes.
-KD, KS, SHININESS = [0.45, 0.3, 0.12], [0.3, 0.27, 0.22], 40.0
-LIGHT_DIR, LIGHT_L = [-0.4, -0.5, -0.75], [1.6, 1.55, 1.45]
-THICKNESS = 0.004
-
-
-def curtain(n=400, points=24, seed=2):
-    """n wavy strands hanging from a line at y = 1.6, root first: an (n, points, 3) array."""
-    rng = np.random.default_rng(seed)
-    strands = np.empty((n, points, 3))
-    s = np.linspace(0, 1, points)
-    for i in range(n):
-        x0, z0 = rng.uniform(-0.35, 0.35), rng.uniform(-0.1, 0.1)
-        length = rng.uniform(0.6, 0.9)
-        phase, amp = rng.uniform(0, 2 * math.pi), rng.uniform(0.01, 0.04)
-        strands[i, :, 0] = x0 + amp * np.sin(phase + 9 * s)
-        strands[i, :, 1] = 1.6 - length * s
-        strands[i, :, 2] = z0 + amp * np.cos(phase + 7 * s) + 0.1 * s * s
-    return strands
-
-
-def write_hair(path, strands):
-    """Cem Yuksel's .hair: header with segment count per strand (all equal), then float3 points."""
-    n, p, _ = strands.shape
-    flags = 0x2  # points array only; segments, thickness, colour from the header defaults
-    header = b"HAIR" + struct.pack("<IIIIff", n, n * p, flags, p - 1, THICKNESS, 0.0)
-    header += struct.pack("<3f", *KD) + b"\0" * 88
-    assert len(header) == 128
-    with open(path, "wb") as f:
-        f.write(header)
-        f.write(strands.astype("<f4").tobytes())
-
-
-def engine_scene(hair_path, width, height):
-    return {
-        "camera": {"eye": [0, 1.25, 1.6], "target": [0, 1.2, 0], "fov_y": 35, "width": width, "height": height},
-        "background": [0, 0, 0, 0], "ambient": [0, 0, 0],
-        "lights": [{"type": "directional", "direction": LIGHT_DIR, "color": LIGHT_L, "intensity": 1.0}],
-        "hair": [{"file": hair_path, "thickness": THICKNESS, "diffuse": KD, "specular": KS, "shininess": SHININESS,
-                  "shift_deg": 0, "ambient": [0, 0, 0]}],
-    }
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -445,7 +404,6 @@ def render_mode(a):
 
 def compare_scene(name, scene, a, renderer, flip_metric, export_bin):
     """Renders one scene in both renderers; returns a result dict (and writes PNGs)."""
-    import bench_methods as bm
     work = os.path.join(a.out, name)
     os.makedirs(work, exist_ok=True)
     scene_json = os.path.join(work, "scene.json")
@@ -462,12 +420,12 @@ def compare_scene(name, scene, a, renderer, flip_metric, export_bin):
     m_rgba, m_s = ref.render(spp, seed=1)
     mq_rgba, mq_s = ref.render(q, seed=2)
     mts, mts_q = as_channels(m_rgba), as_channels(mq_rgba)
-    e = bm.errors(eng, mts, flip_metric)
-    fe = bm.errors(eng, eng_q, flip_metric)
-    fm = bm.errors(mts, mts_q, flip_metric)
+    e = errors(eng, mts, flip_metric)
+    fe = errors(eng, eng_q, flip_metric)
+    fm = errors(mts, mts_q, flip_metric)
     # Masks: where both see full coverage (thick regions) the colours can be compared on their own.
     both = (eng["A"] > 0.999) & (mts["A"] > 0.999)
-    ce, cm = bm.composite(eng)[0], bm.composite(mts)[0]
+    ce, cm = composite(eng)[0], composite(mts)[0]
     r = {"scene": name, "size": [ref.width, ref.height], "spp": spp,
          "strands": ref.header["counts"]["strands"], "segments": ref.header["counts"]["segments"],
          "triangles": ref.header["counts"]["triangles"],
@@ -482,9 +440,8 @@ def compare_scene(name, scene, a, renderer, flip_metric, export_bin):
          "floor_mitsuba_flip": fm["flip"], "floor_mitsuba_rmse": fm["rmse"],
          "engine_s": st_e["gpu_ms"] / 1000, "mitsuba_s": m_s, "mitsuba_load_s": load_s}
     import matplotlib.image as mpimg
-    import flip
     for tag, img in (("engine", eng), ("mitsuba", mts)):
-        mpimg.imsave(os.path.join(work, tag + ".png"), np.clip(flip.linear_to_srgb(bm.composite(img)[0]), 0, 1))
+        mpimg.imsave(os.path.join(work, tag + ".png"), np.clip(srgb(img), 0, 1))
     diff = np.abs(ce - cm).mean(-1)
     mpimg.imsave(os.path.join(work, "diff.png"), np.clip(diff * 5, 0, 1), cmap="magma")
     return r
@@ -509,7 +466,7 @@ def main():
     ap.add_argument("--out", default="bench_out/mitsuba")
     ap.add_argument("--spp", default="64", help="samples per pixel (--render: a comma-separated list)")
     ap.add_argument("--scale", type=float, default=0.25, help="image size relative to 1280x720 (default 0.25)")
-    ap.add_argument("--scene", help="comma-separated bench scenes (tools/bench_methods.py bench_scenes; "
+    ap.add_argument("--scene", help="comma-separated bench scenes (tools/benchlib/scenes.py bench_scenes; "
                                     "also sweep_* and spheres)")
     ap.add_argument("--all", action="store_true", help="every bench scene and sweep scene")
     ap.add_argument("--render", metavar="EXPORT", help="render a filiform-export file with Mitsuba only")
@@ -522,11 +479,10 @@ def main():
         if not a.out_prefix:
             raise SystemExit("mitsuba_check: --render needs --out-prefix")
         return render_mode(a)
-    import bench_methods as bm
     a.spp = int(a.spp)
     os.makedirs(a.out, exist_ok=True)
     wanted = (a.scene or "curtain").split(",")
-    scenes = bm.bench_scenes(a.scale, os.path.join(a.out, "inputs"),
+    scenes = bench_scenes(a.scale, os.path.join(a.out, "inputs"),
                              sweeps=a.all or any(n.startswith("sweep") for n in wanted), extra=True)
     names = [n for n, _ in scenes] if a.all else wanted
     lookup = dict(scenes)
@@ -536,8 +492,8 @@ def main():
     export_bin = os.path.join(a.build, "apps", "filiform-export")
     if not os.access(export_bin, os.X_OK):
         raise SystemExit(f"mitsuba_check: no {export_bin} (cmake --build {a.build} --target filiform-export)")
-    renderer = bm.Renderer(a.build, os.path.join(a.out, "work"), 1)
-    flip_metric = bm.FlipMetric(prefer_package=not a.own_flip)
+    renderer = Renderer(a.build, os.path.join(a.out, "work"), 1)
+    flip_metric = FlipMetric(prefer_package=not a.own_flip)
     rows = []
     for n in names:
         r = compare_scene(n, lookup[n], a, renderer, flip_metric, export_bin)
