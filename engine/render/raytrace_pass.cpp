@@ -43,35 +43,29 @@ Result<RaytracePass> RaytracePass::create(vk::Context& ctx, const GpuScene& scen
     return p;
 }
 
-void RaytracePass::render(vk::Context& ctx, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                          uint32_t n, const std::function<void(uint32_t, uint32_t)>& progress) {
-    // About 1M primary samples per submission keeps progress lines a few seconds apart.
-    uint64_t px = uint64_t(width) * height;
-    uint32_t rows = uint32_t(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(px * n, 1), 1, n));
-    for (uint32_t row0 = 0; row0 < n; row0 += rows) {
-        ctx.run([&](VkCommandBuffer cmd) {
-            if (row0 == 0) {
-                timer.begin_frame(cmd);
-                vkCmdFillBuffer(cmd, accum.handle, 0, VK_WHOLE_SIZE, 0);
-                vkCmdFillBuffer(cmd, depth.handle, 0, VK_WHOLE_SIZE, 0x7f800000u);  // +inf
-                vk::barrier(cmd);  // cleared before accumulation
-            }
-            timer.begin(cmd, "raytrace");
-            using vk::at;
-            pipeline_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_RT_TRI_POS, &scene.tri_pos),
-                                 at(FF_B_RT_TRI_NRM, &scene.tri_nrm), at(FF_B_RT_MATERIALS, &scene.mesh_materials),
-                                 at(FF_B_RT_NODES, &nodes_), at(FF_B_RT_PRIMS, &prims_), at(FF_B_RT_POINTS, &scene.points),
-                                 at(FF_B_RT_COLORS, &scene.colors), at(FF_B_RT_SEGMENTS, &scene.segments),
-                                 at(FF_B_RT_STRAND_MAT, &scene.strand_material),
-                                 at(FF_B_RT_HAIR_MATERIALS, &scene.hair_materials), at(FF_B_RT_ACCUM, &accum),
-                                 at(FF_B_RT_DEPTH, &depth)});
-            pipeline_.push(cmd, gpu::GpuRaytracePush{scene.triangle_count, n, row0, rows});
-            vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
-            vk::barrier(cmd);  // the next batch accumulates onto this one; readback follows the last
-            timer.end(cmd);
-        });
-        if (progress) progress(std::min(n, row0 + rows) * n, n * n);
-    }
+uint32_t RaytracePass::batch_rows(uint32_t n) const {
+    const uint64_t px = uint64_t(width) * height;
+    return uint32_t(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(px * n, 1), 1, n));
+}
+
+void RaytracePass::record_clear(VkCommandBuffer cmd) {
+    vkCmdFillBuffer(cmd, accum.handle, 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(cmd, depth.handle, 0, VK_WHOLE_SIZE, 0x7f800000u);  // +inf
+    vk::barrier(cmd);  // cleared before accumulation
+}
+
+void RaytracePass::record_batch(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t n,
+                                uint32_t row0, uint32_t rows) {
+    using vk::at;
+    pipeline_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_RT_TRI_POS, &scene.tri_pos), at(FF_B_RT_TRI_NRM, &scene.tri_nrm),
+                         at(FF_B_RT_MATERIALS, &scene.mesh_materials), at(FF_B_RT_NODES, &nodes_),
+                         at(FF_B_RT_PRIMS, &prims_), at(FF_B_RT_POINTS, &scene.points), at(FF_B_RT_COLORS, &scene.colors),
+                         at(FF_B_RT_SEGMENTS, &scene.segments), at(FF_B_RT_STRAND_MAT, &scene.strand_material),
+                         at(FF_B_RT_HAIR_MATERIALS, &scene.hair_materials), at(FF_B_RT_ACCUM, &accum),
+                         at(FF_B_RT_DEPTH, &depth)});
+    pipeline_.push(cmd, gpu::GpuRaytracePush{scene.triangle_count, n, row0, rows});
+    vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
+    vk::barrier(cmd);  // the next batch accumulates onto this one; readback follows the last
 }
 
 }  // namespace ff

@@ -3,8 +3,6 @@
 // ground truth of the benchmarks and, at low sample counts, as the brute-force competitor.
 #pragma once
 
-#include <functional>
-
 #include "render/gpu_scene.h"
 
 namespace ff {
@@ -13,10 +11,13 @@ class RaytracePass {
 public:
     // Builds one BVH over the scene's triangles and segment boxes (binned SAH, like the meshes').
     static Result<RaytracePass> create(vk::Context& ctx, const GpuScene& scene, uint32_t width, uint32_t height);
-    // Renders spp = n * n samples per pixel into the accumulation buffers, in batches of sample rows
-    // so that `progress` (done, total samples per pixel) can report between submissions.
-    void render(vk::Context& ctx, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene, uint32_t n,
-                const std::function<void(uint32_t, uint32_t)>& progress);
+    // spp = n * n samples per pixel are taken in batches of sample rows, each its own submission, so that
+    // progress can be reported between them: about 1M primary samples per batch.
+    uint32_t batch_rows(uint32_t n) const;
+    void record_clear(VkCommandBuffer cmd);  // before the first batch
+    // Adds sample rows [row0, row0 + rows) of the n x n per pixel to the accumulation buffers.
+    void record_batch(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t n, uint32_t row0,
+                      uint32_t rows);
 
     vk::Buffer accum, depth;  // vec4 (sum of premultiplied colour, hits) and nearest distance per pixel
     uint32_t width = 0, height = 0;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 
 #include "render/frame_constants.h"
 #include "render/options.h"
@@ -127,282 +126,272 @@ uint32_t Renderer::hair_method() const {
     }
 }
 
-Result<FrameImage> Renderer::render_reference(FrameStats* stats,
-                                             const std::function<void(uint32_t, uint32_t)>& progress) {
-    auto t0 = std::chrono::steady_clock::now();
-    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
-    if (!raytrace_) {
-        FF_TRY(pass, RaytracePass::create(*ctx_, *gpu_, w, h));
-        raytrace_ = std::move(pass);
-    }
-    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, FF_SURFACES_BVH);
-    std::memcpy(frame_.mapped, &f, sizeof(f));
-    uint32_t n = uint32_t(std::lround(std::sqrt(double(settings_.raytrace_spp))));
-    raytrace_->render(*ctx_, timer_, frame_, *gpu_, n, progress);
-    std::vector<std::pair<std::string, double>> passes;
-    double total = 0.0;
-    for (auto& [name, ms] : timer_.results()) total += ms;
-    passes.emplace_back("raytrace", total);
+// ---- The frame as steps ----------------------------------------------------------------------------
+// A frame is a list of named steps, built by frame_steps() (everything up to the strands' visibility) and
+// visibility_steps() (which needs the counts of the steps before it), run by run_steps() under one timing policy,
+// read back by read_back() and reported by collect_stats(). Passes record their work and barriers; none times
+// itself.
 
+void Renderer::run_steps(const std::vector<Step>& steps, PassTimes& times) {
+    // On a GPU the steps go into one submission, each bracketed by timestamps. On a CPU device (lavapipe)
+    // timestamps do not bracket a pass's work (it may still run when the next timestamp is written), so each
+    // step is its own submission, timed on the host.
+    if (ctx_->properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        ctx_->run([&](VkCommandBuffer cmd) {
+            timer_.begin_frame(cmd);
+            for (const Step& st : steps) {
+                timer_.begin(cmd, st.name);
+                st.record(cmd);
+                timer_.end(cmd);
+            }
+        });
+        for (auto& [name, ms] : timer_.results()) times.add(name, ms);
+        return;
+    }
+    for (const Step& st : steps) {
+        auto s0 = std::chrono::steady_clock::now();
+        ctx_->run([&](VkCommandBuffer cmd) { st.record(cmd); });
+        times.add(st.name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count());
+    }
+}
+
+void Renderer::PassTimes::add(const std::string& name, double ms) {
+    for (auto& [n, t] : passes)
+        if (n == name) {
+            t += ms;
+            return;
+        }
+    passes.emplace_back(name, ms);
+}
+
+std::vector<Renderer::Step> Renderer::frame_steps() {
+    std::vector<Step> steps;
+    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
+    // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on the first
+    // frame and kept unless settings.cache_shadows is off (a Renderer's scene and settings do not change; the
+    // viewer makes a new one when they do).
+    if (!mesh_shadows_valid_)
+        steps.push_back({"shadow.mesh", [this](VkCommandBuffer cmd) { shadow_.record_mesh(cmd, frame_, *gpu_); }});
+    if (!hair_shadows_valid_) {
+        // The light views draw every strand; with level of detail the deep opacity maps thin them
+        // stochastically (coverage is what counts there) in their walk. The binary buffer marks a whole
+        // texel for any strand, so thinning would change it.
+        const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
+        const float thin_px = lod_ && dom ? settings_.lod_px : 0.0f;
+        const uint32_t mode = settings_.hair ? hair_shadows_code(settings_) : FF_HAIR_SHADOWS_NONE;
+        steps.push_back({"shadow.hair", [this, mode, thin_px](VkCommandBuffer cmd) {
+                             shadow_.record_hair_depth(cmd, frame_, *gpu_, mode, thin_px);
+                         }});
+        if (mode == FF_HAIR_SHADOWS_DOM)
+            steps.push_back({"shadow.opacity", [this, thin_px](VkCommandBuffer cmd) {
+                                 shadow_.record_hair_opacity(cmd, frame_, *gpu_, thin_px);
+                             }});
+        steps.push_back({"shadow.composite", [this, mode](VkCommandBuffer cmd) { shadow_.record_composite(cmd, mode); }});
+    }
+    steps.push_back({"surface", [this, w, h](VkCommandBuffer cmd) {
+                         surface_.record(cmd, frame_, *gpu_, shadow_.composite, shadow_.opacity, surface_color_,
+                                         surface_depth_, w, h);
+                     }});
+    if (settings_.hair) {
+        if (lod_)
+            steps.push_back({"lod", [this](VkCommandBuffer cmd) { lod_->record(cmd, frame_, *gpu_, settings_.lod_px); }});
+        steps.push_back({"strands.shade", [this](VkCommandBuffer cmd) {
+                             strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_.composite,
+                                                     shadow_.opacity);
+                         }});
+    }
+    // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit.
+    if (tiles_)
+        steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
+                             tiles_->record_count(cmd, frame_, *gpu_, hair_list(), hair_method());
+                         }});
+    return steps;
+}
+
+std::vector<Renderer::Step> Renderer::visibility_steps(const std::vector<TileBand>& tile_bands) {
+    std::vector<Step> steps;
+    const uint32_t method = hair_method();
+    if (tiles_) {
+        // Each band of tile rows: binned, sorted front to back (where order matters), resolved.
+        const uint32_t vis = settings_.visibility == Visibility::mask ? FF_VIS_MASK : FF_VIS_INDEPENDENT;
+        const uint32_t k = settings_.method == Method::blend ? settings_.max_per_pixel : 0xffffffffu;
+        for (const TileBand& band : tile_bands) {
+            steps.push_back({"strands.bin", [this, band, method](VkCommandBuffer cmd) {
+                                 tiles_->record_bin(cmd, frame_, *gpu_, hair_list(), band, method);
+                             }});
+            if (TilePass::needs_sort(method))
+                steps.push_back({"strands.sort", [this, band, method](VkCommandBuffer cmd) {
+                                     tiles_->record_sort(cmd, hair_list(), band, method);
+                                 }});
+            steps.push_back({"strands.tile", [this, band, method, vis, k](VkCommandBuffer cmd) {
+                                 tiles_->record_resolve(cmd, frame_, *gpu_, hair_list(), strands_.intensity,
+                                                        surface_color_, surface_depth_, out_color_, out_depth_, band,
+                                                        method, vis, k);
+                             }});
+        }
+        return steps;
+    }
+    // Lists: bands_ horizontal bands of the image, each built and resolved on its own.
+    const uint32_t h = scene_.camera.height;
+    const ResolvePass::Lists lists{strands_.heads, strands_.nodes, strands_.stats, strands_.capacity, strands_.width};
+    for (uint32_t b = 0; b < bands_; ++b) {
+        const uint32_t y0 = uint32_t(uint64_t(b) * h / bands_), y1 = uint32_t(uint64_t(b + 1) * h / bands_);
+        if (y0 == y1) continue;
+        steps.push_back({"strands", [this, y0, y1, b, method](VkCommandBuffer cmd) {
+                             strands_.record_band(cmd, frame_, *gpu_, hair_list(), surface_depth_, y0, y1, b, method);
+                         }});
+        steps.push_back({"resolve", [this, lists, y0, y1, b, method](VkCommandBuffer cmd) {
+                             resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, lists, out_color_,
+                                                  out_depth_, y0, y1, b, method);
+                         }});
+    }
+    return steps;
+}
+
+FrameImage Renderer::read_back(const vk::Buffer& color, const vk::Buffer& depth) const {
     FrameImage img;
-    img.width = w;
-    img.height = h;
-    img.rgba.resize(size_t(w) * h);
-    img.depth.resize(size_t(w) * h);
-    vk::download(*ctx_, raytrace_->accum, img.rgba.data(), img.rgba.size() * sizeof(glm::vec4));
-    vk::download(*ctx_, raytrace_->depth, img.depth.data(), img.depth.size() * sizeof(float));
-    // Box filter over the pixel's samples, then "over" the background (as the resolve pass does).
-    const glm::vec4 bg = scene_.background;
-    const float inv = 1.0f / float(n * n);
-    for (glm::vec4& p : img.rgba) {
-        p *= inv;
-        p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * glm::vec3(bg) * bg.a, p.a + (1.0f - p.a) * bg.a);
-    }
-    if (stats) {
-        *stats = FrameStats{};
-        stats->device = ctx_->device_name;
-        stats->surface_path = "bvh";
-        stats->passes = passes;
-        stats->gpu_ms = total;
-        stats->width = w;
-        stats->height = h;
-        stats->triangles = gpu_->triangle_count;
-        stats->strands = gpu_->strand_count;
-        stats->segments = gpu_->segment_count;
-        stats->device_bytes = ctx_->device_memory_bytes();
-        stats->device_allocations = ctx_->device_allocations();
-        stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    }
+    img.width = scene_.camera.width;
+    img.height = scene_.camera.height;
+    img.rgba.resize(size_t(img.width) * img.height);
+    img.depth.resize(size_t(img.width) * img.height);
+    vk::download(*ctx_, color, img.rgba.data(), img.rgba.size() * sizeof(glm::vec4));
+    vk::download(*ctx_, depth, img.depth.data(), img.depth.size() * sizeof(float));
     return img;
 }
 
 Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress) {
-    if (settings_.method == Method::raytrace) return render_reference(stats, progress);
-    auto t0 = std::chrono::steady_clock::now();
-    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
-    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool reference = settings_.method == Method::raytrace;
+    // The reference traces its own BVH of triangles and segments, whatever the surface path.
+    const uint32_t surfaces = !reference && surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH;
+    gpu::GpuFrame f = make_frame(scene_, gpu_->bounds, gpu_->hair_bounds, settings_, surfaces);
     std::memcpy(frame_.mapped, &f, sizeof(f));
-
-    // A frame is a list of steps. On a GPU they go into one submission, timed by timestamps. On a
-    // CPU device (lavapipe) timestamps do not bracket a pass's work (it may still run when the next
-    // timestamp is written), so each step is its own submission, timed on the host.
-    using Step = std::pair<const char*, std::function<void(VkCommandBuffer)>>;
-    const bool host_timed = ctx_->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    std::map<std::string, double> ms;
-    std::vector<std::string> order;
-    auto add = [&](const std::string& name, double t) {
-        if (!ms.count(name)) order.push_back(name);
-        ms[name] += t;
-    };
-    auto run_steps = [&](const std::vector<Step>& steps) {
-        if (!host_timed) {
-            ctx_->run([&](VkCommandBuffer cmd) {
-                timer_.begin_frame(cmd);
-                for (auto& st : steps) st.second(cmd);
-            });
-            for (auto& [name, t] : timer_.results()) add(name, t);
-            return;
+    PassTimes times;
+    FrameImage img;
+    VisibilityReport vis;
+    if (reference) {
+        if (!raytrace_) {
+            FF_TRY(pass, RaytracePass::create(*ctx_, *gpu_, scene_.camera.width, scene_.camera.height));
+            raytrace_ = std::move(pass);
         }
-        for (auto& st : steps) {
-            auto s0 = std::chrono::steady_clock::now();
-            ctx_->run([&](VkCommandBuffer cmd) {
-                timer_.begin_frame(cmd);
-                st.second(cmd);
-            });
-            add(st.first, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count());
+        // Batches of sample rows, each its own submission, with progress reported between them.
+        const uint32_t n = uint32_t(std::lround(std::sqrt(double(settings_.raytrace_spp))));
+        const uint32_t rows = raytrace_->batch_rows(n);
+        for (uint32_t row0 = 0; row0 < n; row0 += rows) {
+            const uint32_t count = std::min(rows, n - row0);
+            run_steps({{"raytrace", [this, n, row0, count](VkCommandBuffer cmd) {
+                            if (row0 == 0) raytrace_->record_clear(cmd);
+                            raytrace_->record_batch(cmd, frame_, *gpu_, n, row0, count);
+                        }}},
+                      times);
+            if (progress) progress((row0 + count) * n, n * n);
         }
-    };
-    auto band_steps = [&](std::vector<Step>& steps) {
-        for (uint32_t b = 0; b < bands_; ++b) {
-            uint32_t y0 = uint32_t(uint64_t(b) * h / bands_), y1 = uint32_t(uint64_t(b + 1) * h / bands_);
-            if (y0 == y1) continue;
-            steps.push_back({"strands", [this, y0, y1, b](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "strands");
-                                 strands_.record_band(cmd, frame_, *gpu_, settings_.hair ? camera_list() : nullptr,
-                                                      surface_depth_, y0, y1, b, hair_method());
-                                 timer_.end(cmd);
-                             }});
-            steps.push_back({"resolve", [this, y0, y1, b](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "resolve");
-                                 resolve_.record_band(cmd, frame_, surface_color_, surface_depth_, strands_, out_color_,
-                                                      out_depth_, y0, y1, b, hair_method());
-                                 timer_.end(cmd);
-                             }});
-        }
-    };
-
-    // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on the
-    // first frame and kept unless settings.cache_shadows is off (a Renderer's scene and settings do
-    // not change; the viewer makes a new one when they do).
-    std::vector<Step> steps;
-    const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
-    if (!mesh_shadows_valid_)
-        steps.push_back({"shadow.mesh", [&](VkCommandBuffer cmd) { shadow_.record_mesh(cmd, timer_, frame_, *gpu_); }});
-    if (!hair_shadows_valid_) {
-        // The light views draw every strand; with level of detail the deep opacity maps thin them
-        // stochastically (coverage is what counts there) in their walk. The binary buffer marks a
-        // whole texel for any strand, so thinning would change it.
-        const float thin_px = lod_ && dom ? settings_.lod_px : 0.0f;
-        const uint32_t hair_mode = settings_.hair ? hair_shadows_code(settings_) : FF_HAIR_SHADOWS_NONE;
-        // (The steps run after this block: its locals are captured by value.)
-        steps.push_back({"shadow.hair", [&, hair_mode, thin_px](VkCommandBuffer cmd) {
-                             shadow_.record_hair_depth(cmd, timer_, frame_, *gpu_, hair_mode, thin_px);
-                         }});
-        if (hair_mode == FF_HAIR_SHADOWS_DOM)
-            steps.push_back({"shadow.opacity", [&, thin_px](VkCommandBuffer cmd) {
-                                 shadow_.record_hair_opacity(cmd, timer_, frame_, *gpu_, thin_px);
-                             }});
-        steps.push_back({"shadow.composite", [&, hair_mode](VkCommandBuffer cmd) {
-                             shadow_.record_composite(cmd, timer_, hair_mode);
-                         }});
-    }
-    steps.push_back({"surface", [&](VkCommandBuffer cmd) {
-                         surface_.record(cmd, timer_, frame_, *gpu_, shadow_, surface_color_, surface_depth_, w, h);
-                     }});
-    if (settings_.hair) {
-        if (lod_)
-            steps.push_back({"lod", [&](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "lod");
-                                 lod_->record(cmd, frame_, *gpu_, settings_.lod_px);
-                                 timer_.end(cmd);
-                             }});
-        steps.push_back({"strands.shade", [&](VkCommandBuffer cmd) {
-                             timer_.begin(cmd, "strands.shade");
-                             strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_);
-                             timer_.end(cmd);
-                         }});
-    }
-    const DrawList* hair_list = settings_.hair ? camera_list() : nullptr;
-    std::vector<TileBand> tile_bands;
-    if (tiles_) {
-        // Tiled visibility: count the tiles' entries, cut the frame into bands that fit (one when the
-        // budget allows), then bin and resolve each band.
-        steps.push_back({"strands.bin", [&](VkCommandBuffer cmd) {
-                             timer_.begin(cmd, "strands.bin");
-                             tiles_->record_count(cmd, frame_, *gpu_, hair_list, hair_method());
-                             timer_.end(cmd);
-                         }});
-        run_steps(steps);
-        steps.clear();
-        FF_TRY(planned, tiles_->plan(*ctx_));
-        tile_bands = std::move(planned);
-        const uint32_t vis = settings_.visibility == Visibility::mask ? FF_VIS_MASK : FF_VIS_INDEPENDENT;
-        const uint32_t k = settings_.method == Method::blend ? settings_.max_per_pixel : 0xffffffffu;
-        const uint32_t method = hair_method();
-        for (const TileBand& band : tile_bands) {
-            steps.push_back({"strands.bin", [&, band](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "strands.bin");
-                                 tiles_->record_bin(cmd, frame_, *gpu_, hair_list, band, method);
-                                 timer_.end(cmd);
-                             }});
-            if (TilePass::needs_sort(method))
-                steps.push_back({"strands.sort", [&, band](VkCommandBuffer cmd) {
-                                     timer_.begin(cmd, "strands.sort");
-                                     tiles_->record_sort(cmd, hair_list, band, method);
-                                     timer_.end(cmd);
-                                 }});
-            steps.push_back({"strands.tile", [&, band](VkCommandBuffer cmd) {
-                                 timer_.begin(cmd, "strands.tile");
-                                 tiles_->record_resolve(cmd, frame_, *gpu_, hair_list, strands_.intensity,
-                                                        surface_color_, surface_depth_, out_color_, out_depth_, band,
-                                                        method, vis, k);
-                                 timer_.end(cmd);
-                             }});
+        img = read_back(raytrace_->accum, raytrace_->depth);
+        // Box filter over the pixel's samples, then "over" the background (as the visibility passes do).
+        const glm::vec4 bg = scene_.background;
+        const float inv = 1.0f / float(n * n);
+        for (glm::vec4& p : img.rgba) {
+            p *= inv;
+            p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * glm::vec3(bg) * bg.a, p.a + (1.0f - p.a) * bg.a);
         }
     } else {
-        band_steps(steps);
-    }
-    run_steps(steps);
-    mesh_shadows_valid_ = settings_.cache_shadows;
-    hair_shadows_valid_ = settings_.cache_shadows;
-
-    // Did a band overflow the node pool? Then split the frame finer and build the lists again
-    // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
-    auto* counters = tiles_ ? nullptr : static_cast<const uint32_t*>(strands_.stats.mapped);
-    uint32_t retries = 0;
-    while (!tiles_) {
-        uint64_t worst = 0;
-        for (uint32_t b = 0; b < bands_; ++b) worst = std::max<uint64_t>(worst, counters[b * FF_STAT_COUNT + FF_STAT_FRAGMENTS]);
-        if (worst <= strands_.capacity || bands_ >= h) break;
-        uint32_t next = uint32_t(std::min<uint64_t>(h, (uint64_t(bands_) * worst * 5 / 4) / strands_.capacity + 1));
-        bands_ = std::max(next, bands_ + 1);
-        ++retries;
-        std::vector<Step> again;
-        band_steps(again);
-        run_steps(again);
-    }
-
-    FrameImage img;
-    img.width = w;
-    img.height = h;
-    img.rgba.resize(size_t(w) * h);
-    img.depth.resize(size_t(w) * h);
-    vk::download(*ctx_, out_color_, img.rgba.data(), img.rgba.size() * sizeof(glm::vec4));
-    vk::download(*ctx_, out_depth_, img.depth.data(), img.depth.size() * sizeof(float));
-
-    if (stats) {
-        *stats = FrameStats{};
-        stats->device = ctx_->device_name;
-        stats->surface_path = surface_.ray_query ? "rayquery" : "bvh";
-        for (auto& name : order) {
-            stats->passes.emplace_back(name, ms[name]);
-            stats->gpu_ms += ms[name];
+        run_steps(frame_steps(), times);
+        std::vector<TileBand> tile_bands;
+        if (tiles_) {
+            FF_TRY(planned, tiles_->plan(*ctx_));
+            tile_bands = std::move(planned);
         }
-        stats->width = w;
-        stats->height = h;
-        stats->triangles = gpu_->triangle_count;
-        stats->strands = gpu_->strand_count;
-        stats->segments = gpu_->segment_count;
-        stats->device_bytes = ctx_->device_memory_bytes();
-        stats->device_allocations = ctx_->device_allocations();
-        stats->retries = retries;
+        run_steps(visibility_steps(tile_bands), times);
+        vis.bands = tiles_ ? uint32_t(tile_bands.size()) : bands_;
+        // Lists: did a band overflow the node pool? Then split the frame finer and build the lists again
+        // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
+        while (!tiles_) {
+            const auto* counters = static_cast<const uint32_t*>(strands_.stats.mapped);
+            uint64_t worst = 0;
+            for (uint32_t b = 0; b < bands_; ++b)
+                worst = std::max<uint64_t>(worst, counters[b * FF_STAT_COUNT + FF_STAT_FRAGMENTS]);
+            const uint32_t h = scene_.camera.height;
+            if (worst <= strands_.capacity || bands_ >= h) break;
+            uint32_t next = uint32_t(std::min<uint64_t>(h, (uint64_t(bands_) * worst * 5 / 4) / strands_.capacity + 1));
+            bands_ = std::max(next, bands_ + 1);
+            ++vis.retries;
+            run_steps(visibility_steps({}), times);
+            vis.bands = bands_;
+        }
+        mesh_shadows_valid_ = settings_.cache_shadows;
+        hair_shadows_valid_ = settings_.cache_shadows;
+        img = read_back(out_color_, out_depth_);
+    }
+    if (stats) *stats = collect_stats(times, vis, t0);
+    return img;
+}
+
+FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityReport& vis,
+                                   std::chrono::steady_clock::time_point t0) const {
+    FrameStats s;
+    const bool reference = settings_.method == Method::raytrace;
+    s.device = ctx_->device_name;
+    s.surface_path = !reference && surface_.ray_query ? "rayquery" : "bvh";
+    s.passes = times.passes;
+    for (auto& [name, ms] : times.passes) s.gpu_ms += ms;
+    s.width = scene_.camera.width;
+    s.height = scene_.camera.height;
+    s.triangles = gpu_->triangle_count;
+    s.strands = gpu_->strand_count;
+    s.segments = gpu_->segment_count;
+    s.device_bytes = ctx_->device_memory_bytes();
+    s.device_allocations = ctx_->device_allocations();
+    if (!reference) {
+        s.retries = vis.retries;
+        s.bands = vis.bands;
         switch (settings_.visibility) {
-            case Visibility::mask: stats->visibility = "mask"; break;
-            case Visibility::independent: stats->visibility = "independent"; break;
-            case Visibility::lists: stats->visibility = "lists"; break;
+            case Visibility::mask: s.visibility = "mask"; break;
+            case Visibility::independent: s.visibility = "independent"; break;
+            case Visibility::lists: s.visibility = "lists"; break;
         }
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
-            stats->lod_strands = c.strands;
-            stats->lod_culled = c.culled;
-            stats->lod_thinned = c.thinned;
-            stats->lod_segments = c.segments;
-            stats->lod_simplified = c.simplified;
+            s.lod_strands = c.strands;
+            s.lod_culled = c.culled;
+            s.lod_thinned = c.thinned;
+            s.lod_segments = c.segments;
+            s.lod_simplified = c.simplified;
         } else {
-            stats->lod_strands = gpu_->drawn_strand_count;
-            stats->lod_segments = gpu_->segment_count;
+            s.lod_strands = gpu_->drawn_strand_count;
+            s.lod_segments = gpu_->segment_count;
         }
         if (tiles_) {
             const uint32_t* c = tiles_->counters();
-            stats->bands = uint32_t(tile_bands.size());
-            stats->fragments = c[FF_STAT_FRAGMENTS];
-            stats->depth_culled = c[FF_STAT_DEPTH_CULLED];
-            stats->pixel_overflow = c[FF_STAT_PIXEL_OVERFLOW];
-            stats->tiles = c[FF_STAT_TILES];
-            stats->tile_entries = c[FF_STAT_TILE_ENTRIES];
-            stats->tile_batches = c[FF_STAT_BATCHES];
-            stats->pixels_done = c[FF_STAT_PIXELS_DONE];
-            stats->tiles_done = c[FF_STAT_TILES_DONE];
-            stats->hidden = c[FF_STAT_HIDDEN];
-            stats->entry_overflow = c[FF_STAT_ENTRY_OVERFLOW];
-            stats->pool_bytes = tiles_->entries.size;
-            stats->visibility_bytes = tiles_->bytes();
+            s.fragments = c[FF_STAT_FRAGMENTS];
+            s.depth_culled = c[FF_STAT_DEPTH_CULLED];
+            s.pixel_overflow = c[FF_STAT_PIXEL_OVERFLOW];
+            s.tiles = c[FF_STAT_TILES];
+            s.tile_entries = c[FF_STAT_TILE_ENTRIES];
+            s.tile_batches = c[FF_STAT_BATCHES];
+            s.pixels_done = c[FF_STAT_PIXELS_DONE];
+            s.tiles_done = c[FF_STAT_TILES_DONE];
+            s.hidden = c[FF_STAT_HIDDEN];
+            s.entry_overflow = c[FF_STAT_ENTRY_OVERFLOW];
+            s.pool_bytes = tiles_->entries.size;
+            s.visibility_bytes = tiles_->bytes();
         } else {
-            stats->bands = bands_;
-            stats->pool_bytes = strands_.nodes.size;
-            stats->visibility_bytes = strands_.nodes.size + strands_.heads.size + strands_.stats.size;
+            s.pool_bytes = strands_.nodes.size;
+            s.visibility_bytes = strands_.nodes.size + strands_.heads.size + strands_.stats.size;
+            const auto* counters = static_cast<const uint32_t*>(strands_.stats.mapped);
+            for (uint32_t b = 0; b < bands_; ++b) {
+                const uint32_t* c = counters + b * FF_STAT_COUNT;
+                s.fragments += std::min<uint64_t>(c[FF_STAT_FRAGMENTS], strands_.capacity);
+                s.pool_overflow += c[FF_STAT_POOL_OVERFLOW];
+                s.pixel_overflow += c[FF_STAT_PIXEL_OVERFLOW];
+                s.depth_culled += c[FF_STAT_DEPTH_CULLED];
+                s.max_list = std::max<uint64_t>(s.max_list, c[FF_STAT_MAX_LIST]);
+            }
         }
-        for (uint32_t b = 0; counters && b < bands_; ++b) {
-            const uint32_t* c = counters + b * FF_STAT_COUNT;
-            stats->fragments += std::min<uint64_t>(c[FF_STAT_FRAGMENTS], strands_.capacity);
-            stats->pool_overflow += c[FF_STAT_POOL_OVERFLOW];
-            stats->pixel_overflow += c[FF_STAT_PIXEL_OVERFLOW];
-            stats->depth_culled += c[FF_STAT_DEPTH_CULLED];
-            stats->max_list = std::max<uint64_t>(stats->max_list, c[FF_STAT_MAX_LIST]);
-        }
-        stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
-    return img;
+    s.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return s;
 }
+
+const DrawList* Renderer::hair_list() const { return settings_.hair ? camera_list() : nullptr; }
 
 }  // namespace ff

@@ -5,6 +5,8 @@
 // The CLI, the viewer and the tests all render through this class.
 #pragma once
 
+#include <chrono>
+#include <functional>
 #include <memory>
 
 #include "io/image_io.h"
@@ -53,7 +55,26 @@ public:
 private:
     Renderer() = default;
     uint32_t hair_method() const;  // FF_HAIR_* for the strand and resolve passes
-    Result<FrameImage> render_reference(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress);
+
+    // The frame as steps (renderer.cpp): each records one pass into a command buffer.
+    struct Step {
+        const char* name;  // the pass's name in FrameStats::passes; steps of one name add up
+        std::function<void(VkCommandBuffer)> record;
+    };
+    struct PassTimes {
+        std::vector<std::pair<std::string, double>> passes;  // milliseconds, in first-run order
+        void add(const std::string& name, double ms);
+    };
+    struct VisibilityReport {
+        uint32_t bands = 1, retries = 0;
+    };
+    std::vector<Step> frame_steps();                                        // shadows .. shading (+ tile counts)
+    std::vector<Step> visibility_steps(const std::vector<TileBand>& bands);  // tiles per band, or the lists' bands
+    void run_steps(const std::vector<Step>& steps, PassTimes& times);      // the one timing policy
+    FrameImage read_back(const vk::Buffer& color, const vk::Buffer& depth) const;
+    FrameStats collect_stats(const PassTimes& times, const VisibilityReport& vis,
+                             std::chrono::steady_clock::time_point t0) const;
+    const DrawList* hair_list() const;  // the camera's draw list, or none without hair
 
     vk::Context* ctx_ = nullptr;
     Scene scene_;

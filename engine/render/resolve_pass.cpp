@@ -13,7 +13,7 @@ Result<ResolvePass> ResolvePass::create(vk::Context& ctx, uint32_t max_per_pixel
 }
 
 void ResolvePass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const vk::Buffer& surface_color,
-                              const vk::Buffer& surface_depth, const StrandPass& strands, const vk::Buffer& out_color,
+                              const vk::Buffer& surface_depth, const Lists& strands, const vk::Buffer& out_color,
                               const vk::Buffer& out_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                               uint32_t method) {
     using vk::at;

@@ -2,7 +2,7 @@
 // front over the hairless layer, then composite over the background.
 #pragma once
 
-#include "render/strand_pass.h"
+#include "vk/resources.h"
 
 namespace ff {
 
@@ -10,8 +10,14 @@ class ResolvePass {
 public:
     // max_per_pixel: fragments sorted exactly per pixel (a specialization constant of the shader).
     static Result<ResolvePass> create(vk::Context& ctx, uint32_t max_per_pixel);
+    // The band's lists (StrandPass's heads, nodes and counters; the pool holds `capacity` nodes) over the hairless
+    // layer, for an image `width` pixels wide.
+    struct Lists {
+        const vk::Buffer &heads, &nodes, &stats;
+        uint32_t capacity, width;
+    };
     void record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const vk::Buffer& surface_color,
-                     const vk::Buffer& surface_depth, const StrandPass& strands, const vk::Buffer& out_color,
+                     const vk::Buffer& surface_depth, const Lists& lists, const vk::Buffer& out_color,
                      const vk::Buffer& out_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                      uint32_t method);  // FF_HAIR_*
 

@@ -65,8 +65,7 @@ static void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from
     vkCmdPipelineBarrier2(cmd, &di);
 }
 
-void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene) {
-    timer.begin(cmd, "shadow.mesh");
+void ShadowPass::record_mesh(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene) {
     if (scene.triangle_count == 0) {
         vkCmdFillBuffer(cmd, mesh_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
     }
@@ -102,7 +101,6 @@ void ShadowPass::record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Bu
                                &copy);
     }
     vk::barrier(cmd);  // the composite reads the hairless maps
-    timer.end(cmd);
 }
 
 void ShadowPass::dispatch_hair(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t map_mode,
@@ -120,10 +118,9 @@ void ShadowPass::dispatch_hair(VkCommandBuffer cmd, const vk::Buffer& frame, con
     }
 }
 
-void ShadowPass::record_hair_depth(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame,
-                                   const GpuScene& scene, uint32_t mode, float thin_px) {
+void ShadowPass::record_hair_depth(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t mode,
+                                   float thin_px) {
     FF_CHECK(mode != FF_HAIR_SHADOWS_DOM || dom_layers > 0);
-    timer.begin(cmd, "shadow.hair");
     vkCmdFillBuffer(cmd, hair_depth.handle, 0, VK_WHOLE_SIZE, std::bit_cast<uint32_t>(float(FF_SHADOW_EMPTY)));
     if (dom_layers > 0) vkCmdFillBuffer(cmd, opacity.handle, 0, VK_WHOLE_SIZE, 0);
     vk::barrier(cmd);  // the clears land before the atomic writes
@@ -134,22 +131,17 @@ void ShadowPass::record_hair_depth(VkCommandBuffer cmd, vk::Timer& timer, const 
                       mode == FF_HAIR_SHADOWS_DOM ? thin_px : 0.0f);
         vk::barrier(cmd);  // the opacity layers are counted from the finished nearest depths
     }
-    timer.end(cmd);
 }
 
-void ShadowPass::record_hair_opacity(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame,
-                                     const GpuScene& scene, float thin_px) {
+void ShadowPass::record_hair_opacity(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, float thin_px) {
     FF_CHECK(dom_layers > 0);
-    timer.begin(cmd, "shadow.opacity");
     if (scene.segment_count > 0) {
         dispatch_hair(cmd, frame, scene, FF_HAIR_MAP_OPACITY, thin_px);
         vk::barrier(cmd);  // the composite pass sums the layers
     }
-    timer.end(cmd);
 }
 
-void ShadowPass::record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_t mode) {
-    timer.begin(cmd, "shadow.composite");
+void ShadowPass::record_composite(VkCommandBuffer cmd, uint32_t mode) {
     if (mode != FF_HAIR_SHADOWS_BINARY) {
         VkBufferCopy all{0, 0, mesh_depth.size};
         vkCmdCopyBuffer(cmd, mesh_depth.handle, composite.handle, 1, &all);
@@ -165,7 +157,6 @@ void ShadowPass::record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_
         vkCmdDispatch(cmd, std::min<uint32_t>((push.count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     }
     vk::barrier(cmd);  // surfaces and strands read the composite
-    timer.end(cmd);
 }
 
 }  // namespace ff

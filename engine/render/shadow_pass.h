@@ -17,7 +17,8 @@ public:
                                      uint32_t dom_layers);
 
     // Hairless depth maps; only needed again when the meshes or lights change.
-    void record_mesh(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene);
+    void record_mesh(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene);
+    // (The renderer times each record_* call as one step of the frame.)
     // The hair's part, in three steps (each its own pass in --stats), every strand drawn; thin_px > 0
     // thins the deep opacity maps' light views stochastically at that width in texels (thinning.glsl):
     //  record_hair_depth: the hair depth maps (nearest hair per texel); with mode
@@ -26,11 +27,9 @@ public:
     //  record_composite: the composite buffer, which holds hair only in the binary mode (otherwise
     //    it is the hairless map: deep opacity's hair shadow is the separate transmittance), and the
     //    deep-opacity records' nearest depths and running sums.
-    void record_hair_depth(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                           uint32_t mode, float thin_px);
-    void record_hair_opacity(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                             float thin_px);
-    void record_composite(VkCommandBuffer cmd, vk::Timer& timer, uint32_t mode);
+    void record_hair_depth(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, uint32_t mode, float thin_px);
+    void record_hair_opacity(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, float thin_px);
+    void record_composite(VkCommandBuffer cmd, uint32_t mode);
 
     vk::Buffer mesh_depth, hair_depth, composite;
     vk::Buffer opacity;  // deep opacity maps: [light][texel] records (ff_shared.h FF_DOM_RECORD)

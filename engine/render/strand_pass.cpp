@@ -45,14 +45,14 @@ Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points) {
 }
 
 void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
-                                const DrawList& list, const ShadowPass& shadow) {
+                                const DrawList& list, const vk::Buffer& shadow, const vk::Buffer& opacity) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
     using vk::at;
     shade_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_SHADE_POINTS, &scene.points), at(FF_B_SHADE_COLORS, &scene.colors),
                       at(FF_B_SHADE_SEGMENTS, &list.segments), at(FF_B_SHADE_STRAND_MAT, &scene.strand_material),
-                      at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow.composite),
-                      at(FF_B_SHADE_OPACITY, &shadow.opacity), at(FF_B_SHADE_INTENSITY, &intensity)});
+                      at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow),
+                      at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity)});
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count});
     vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities

@@ -7,7 +7,6 @@
 
 #include "render/gpu_scene.h"
 #include "render/settings.h"
-#include "render/shadow_pass.h"
 
 namespace ff {
 
@@ -26,8 +25,9 @@ public:
     // Makes room for the per-point intensities of a scene with this many points.
     Result<void> reserve_points(vk::Context& ctx, uint32_t points);
     // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
+    // shadow, opacity: the composite shadow buffers and deep opacity maps (ShadowPass's).
     void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
-                        const ShadowPass& shadow);
+                        const vk::Buffer& shadow, const vk::Buffer& opacity);
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)

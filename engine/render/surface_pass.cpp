@@ -13,16 +13,15 @@ Result<SurfacePass> SurfacePass::create(vk::Context& ctx, bool ray_query) {
     return p;
 }
 
-void SurfacePass::record(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                         const ShadowPass& shadow, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
+void SurfacePass::record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
+                         const vk::Buffer& opacity, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
                          uint32_t height) {
-    timer.begin(cmd, "surface");
     using vk::at;
     std::vector<vk::Binding> common = {at(FF_B_FRAME, &frame), at(FF_B_SURFACE_TRI_POS, &scene.tri_pos),
                          at(FF_B_SURFACE_TRI_NRM, &scene.tri_nrm), at(FF_B_SURFACE_MATERIALS, &scene.mesh_materials),
                          at(FF_B_SURFACE_NODES, &scene.bvh_nodes), at(FF_B_SURFACE_PRIMS, &scene.bvh_prims),
-                         at(FF_B_SURFACE_SHADOW, &shadow.composite), at(FF_B_SURFACE_OUT_COLOR, &color),
-                         at(FF_B_SURFACE_OUT_DEPTH, &depth), at(FF_B_SURFACE_OPACITY, &shadow.opacity)};
+                         at(FF_B_SURFACE_SHADOW, &shadow), at(FF_B_SURFACE_OUT_COLOR, &color),
+                         at(FF_B_SURFACE_OUT_DEPTH, &depth), at(FF_B_SURFACE_OPACITY, &opacity)};
     if (ray_query) {
         FF_CHECK(scene.has_tlas);
         common.push_back(at(FF_B_SURFACE_TLAS, scene.tlas.handle));
@@ -32,7 +31,6 @@ void SurfacePass::record(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer
     }
     vkCmdDispatch(cmd, (width + FF_TILE_X - 1) / FF_TILE_X, (height + FF_TILE_Y - 1) / FF_TILE_Y, 1);
     vk::barrier(cmd);  // strands depth-test against, and the resolve blends over, this layer
-    timer.end(cmd);
 }
 
 }  // namespace ff

@@ -5,15 +5,15 @@
 
 #include "render/gpu_scene.h"
 #include "render/settings.h"
-#include "render/shadow_pass.h"
 
 namespace ff {
 
 class SurfacePass {
 public:
     static Result<SurfacePass> create(vk::Context& ctx, bool ray_query);
-    void record(VkCommandBuffer cmd, vk::Timer& timer, const vk::Buffer& frame, const GpuScene& scene,
-                const ShadowPass& shadow, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
+    // shadow: the composite shadow buffers; opacity: the deep opacity maps (ShadowPass's).
+    void record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
+                const vk::Buffer& opacity, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
                 uint32_t height);
     bool ray_query = false;
 

@@ -14,6 +14,7 @@ layout(push_constant) uniform Push {
     uint count;
     uint node_count;  // a correct traversal visits each node at most once
     uint any_hit;
+    uint unused;  // (TestPush in test_shaders.cpp is four words)
 } pc;
 
 // Watchdog: a broken traversal that never terminates would hang lavapipe (and the test binary) forever.

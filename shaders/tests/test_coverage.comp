@@ -14,6 +14,7 @@ layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; 
 layout(push_constant) uniform Push {
     uint count;
     uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral; 3: floor_int, span_bits
+    uint unused0, unused1;  // (TestPush in test_shaders.cpp is four words)
 } pc;
 
 void main() {

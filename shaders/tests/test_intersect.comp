@@ -11,6 +11,7 @@ layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; 
 layout(push_constant) uniform Push {
     uint count;
     uint mode;  // 0: triangle; 1: box, inverse by ray_inverse_direction; 2: box, inverse 1 / d as bvh.glsl does
+    uint unused0, unused1;  // (TestPush in test_shaders.cpp is four words)
 } pc;
 
 void main() {

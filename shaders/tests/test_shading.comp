@@ -8,7 +8,7 @@
 layout(local_size_x = FF_LINEAR_GROUP) in;
 layout(set = 0, binding = 0, std430) readonly buffer Cases { vec4 cases[]; };  // t, l, e, (Kd, n), (Ks, psi)
 layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; };
-layout(push_constant) uniform Push { uint count; } pc;
+layout(push_constant) uniform Push { uint count, unused0, unused1, unused2; } pc;  // TestPush (test_shaders.cpp)
 
 void main() {
     uint i = gl_GlobalInvocationID.x;

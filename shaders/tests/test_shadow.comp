@@ -14,6 +14,7 @@ layout(push_constant) uniform Push {
     uint mode;  // 0: light_project; 1: pcf_weights_1d + pcf_weight; 2: shadow_pcf with lights[0];
                 // 3: fast_neg_log and fast_exp_neg
     uint k;     // mode 2: kernel size
+    uint unused;  // (TestPush in test_shaders.cpp is four words)
 } pc;
 
 float shadow_texel(uint index) { return shadow_map[index]; }
