@@ -1,15 +1,14 @@
 include(GoogleTest)
 
 # Tests run with the Khronos validation layer on; any validation message fails the test
-# (engine/vk/context.cpp counts them, tests/support checks the count).
-set(FF_TEST_ENV
-  "FF_VALIDATION=1"
-  "FF_DATA_DIR=${CMAKE_SOURCE_DIR}/../shared/data"
-  "FF_BIN_DIR=${CMAKE_BINARY_DIR}"
-  "FF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+# (engine/vk/context.cpp counts them, tests/support checks the count). That is the one variable ctest sets:
+# gtest_discover_tests passes each PROPERTIES value as its own argument, so a list here would set only its first
+# entry (FF_DATA_DIR, FF_BIN_DIR and FF_SOURCE_DIR once listed here never reached the tests). The folders come
+# from the build instead (tests/common/test_support.h); the variables still override them when set by hand.
+set(FF_TEST_ENV "FF_VALIDATION=1")
 
 # What the three test binaries share (tests/common/test_support.h): TempDir, data_dir(), FF_REQUIRE_FILE, ...
-# FF_TEST_SOURCE_DIR is where data_dir() and source_dir() start from when ctest's FF_SOURCE_DIR is not set.
+# FF_TEST_SOURCE_DIR is where data_dir() and source_dir() start from when FF_SOURCE_DIR is not set.
 add_library(ff_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_support.cpp)
 target_include_directories(ff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_compile_definitions(ff_test_support PRIVATE FF_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -278,6 +278,39 @@ TEST_F(Cli, ReadmeSynopsisListsEveryOption) {
     EXPECT_TRUE(extra.empty()) << "in the README's synopsis but not in --help:" << extra;
 }
 
+// Both apps parse the render settings from one table: every setting flag of filiform-render's --help is in
+// filiform-view's, and a value one app refuses the other refuses with the same message.
+TEST_F(Cli, BothAppsTakeTheSameSettings) {
+    auto long_flags = [](const std::string& text) {
+        std::set<std::string> out;
+        for (size_t i = text.find("  --"); i != std::string::npos; i = text.find("  --", i + 1)) {
+            size_t j = i + 2;
+            while (j < text.size() && (std::islower(static_cast<unsigned char>(text[j])) || text[j] == '-')) ++j;
+            out.insert(text.substr(i + 2, j - i - 2));
+        }
+        return out;
+    };
+    const fs::path view = cli_test::app("filiform-view");
+    ASSERT_EQ(std::system((quoted(binary()) + " --help > " + quoted(dir_ / "render.txt")).c_str()), 0);
+    ASSERT_EQ(std::system((quoted(view) + " --help > " + quoted(dir_ / "view.txt")).c_str()), 0);
+    const std::set<std::string> render = long_flags(read_file(dir_ / "render.txt")),
+                                viewer = long_flags(read_file(dir_ / "view.txt"));
+    // The apps' own: filiform-render's output and timing, filiform-view's scripted mode.
+    const std::set<std::string> render_only = {"--output", "--width", "--height", "--frames", "--stats"};
+    for (const std::string& f : render)
+        if (!render_only.count(f)) EXPECT_TRUE(viewer.count(f)) << f << " is in filiform-render --help only";
+    EXPECT_TRUE(viewer.count("--screenshot") && viewer.count("--orbit"));
+    for (const char* bad : {"--pcf 40", "--spp 5", "--lod-px 0", "--visibility z", "--dom-growth 0.5"}) {
+        const std::string r = " " + std::string(bad) + " 2> " + quoted(dir_ / "err.txt");
+        EXPECT_NE(std::system((quoted(binary()) + r).c_str()), 0) << bad;
+        std::string from_render = read_file(dir_ / "err.txt");
+        EXPECT_NE(std::system((quoted(view) + r).c_str()), 0) << bad;
+        std::string from_view = read_file(dir_ / "err.txt");
+        const std::string tail = from_render.substr(from_render.find("error: "));
+        EXPECT_NE(from_view.find(tail), std::string::npos) << bad << ": " << from_render << " vs " << from_view;
+    }
+}
+
 // Found by the option fuzzer: an empty file name was taken for -o, and an empty --stats meant no stats.
 TEST_F(Cli, EmptyFileNamesRefused) {
     expect_rejected("--stats ''", {"--stats: expects a file name"});
