@@ -1,5 +1,6 @@
 // filiform-render: renders a scene file (or the built-in default scene) headless to PNG or EXR.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
@@ -21,6 +22,13 @@
 using namespace ff;
 
 int main(int argc, char** argv) {
+    // Start-up, reported apart from the frames (--stats "startup_ms"): what a one-shot run pays before and around
+    // its first frame. Shaders are compiled on first use on lavapipe, so the first frame carries their cost.
+    const auto t_start = std::chrono::steady_clock::now();
+    auto since = [](std::chrono::steady_clock::time_point t) {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    };
+    std::vector<std::pair<std::string, double>> startup;
     auto parsed_options = parse_command_line(App::render, std::span<const char* const>(argv + 1, size_t(argc > 0 ? argc - 1 : 0)));
     if (!parsed_options) {
         std::fprintf(stderr, "filiform-render: error: %s\n", parsed_options.error().message.c_str());
@@ -70,7 +78,10 @@ int main(int argc, char** argv) {
     // names the size as the user gave it.
     vk::ContextOptions opts;
     opts.validation = validation;
+    startup.emplace_back("scene_file", since(t_start));
+    auto t_step = std::chrono::steady_clock::now();
     auto ctx = vk::Context::create(opts);
+    startup.emplace_back("device", since(t_step));
     if (!ctx) return error(ctx.error());
     {
         const std::string in_scene = (scene_path.empty() ? std::string("built-in scene") : scene_path) + ": camera.";
@@ -80,9 +91,13 @@ int main(int argc, char** argv) {
         if (!ok) return error(ok.error());
     }
 
+    t_step = std::chrono::steady_clock::now();
     auto geometry = load_geometry(scene, [&](const std::string& s) { say("  " + s); });
     if (!geometry) return error(geometry.error());
+    startup.emplace_back("geometry", since(t_step));
+    t_step = std::chrono::steady_clock::now();
     auto renderer = Renderer::create(**ctx, scene, *geometry, settings);
+    startup.emplace_back("upload_and_pipelines", since(t_step));
     if (!renderer) return error(renderer.error());
     say("device: " + (*ctx)->device_name + ", surfaces: " + ((*renderer)->ray_query() ? "ray queries" : "compute BVH") +
         (settings.surfaces == SurfacePath::automatic ? " (auto)" : ""));
@@ -106,15 +121,26 @@ int main(int argc, char** argv) {
         };
         image = (*renderer)->render(&stats, progress);
         if (!image) return error(image.error());
+        if (i == 0) {
+            startup.emplace_back("first_frame", stats.wall_ms);
+            startup.emplace_back("to_first_image", since(t_start));
+        }
         if (i > 0 || frames == 1) runs.push_back(stats);
     }
     if (frames > 1 && isatty(2) && !quiet) std::fprintf(stderr, "\n");
     stats = median_stats(runs);
+    stats.startup = startup;
     if ((*ctx)->validation_messages() > 0)
         std::fprintf(stderr, "filiform-render: %u validation message(s)\n", (*ctx)->validation_messages());
 
     for (auto& [name, ms] : stats.passes) say("  " + name + ": " + std::to_string(ms) + " ms");
     say("  gpu total: " + std::to_string(stats.gpu_ms) + " ms, wall " + std::to_string(stats.wall_ms) + " ms");
+    {
+        std::string line = "  start-up:";
+        for (auto& [name, ms] : startup) line += " " + name + " " + std::to_string(int(std::lround(ms))) + " ms,";
+        line.pop_back();
+        say(line);
+    }
     if (stats.segments > 0 && settings.lod && settings.hair && settings.method != Method::raytrace)
         say("  lod: camera " + std::to_string(stats.lod_strands) + " strands / " + std::to_string(stats.lod_segments) +
             " segments drawn, " + std::to_string(stats.lod_culled) + " culled, " + std::to_string(stats.lod_thinned) +

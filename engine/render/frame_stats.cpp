@@ -9,6 +9,8 @@ namespace ff {
 std::string stats_json(const FrameStats& s) {
     nlohmann::ordered_json passes = nlohmann::ordered_json::object();
     for (const auto& [name, ms] : s.passes) passes[name] = ms;
+    nlohmann::ordered_json startup = nlohmann::ordered_json::object();
+    for (const auto& [name, ms] : s.startup) startup[name] = ms;
     nlohmann::ordered_json j = {
         {"device", s.device},
         {"surface_path", s.surface_path},
@@ -17,6 +19,7 @@ std::string stats_json(const FrameStats& s) {
         {"passes_ms", passes},
         {"gpu_ms", s.gpu_ms},
         {"wall_ms", s.wall_ms},
+        {"startup_ms", startup},
         {"triangles", s.triangles},
         {"strands", s.strands},
         {"segments", s.segments},

@@ -74,6 +74,10 @@ struct FrameStats {
     std::vector<std::pair<std::string, double>> passes;
     double gpu_ms = 0.0;                 // sum of the passes (the frame's device time)
     double wall_ms = 0.0;                // CPU wall time of the frame (submit to readback)
+    // The run's start-up, milliseconds (filiform-render fills it): scene_file (parse), device (Vulkan context),
+    // geometry (generators, files), upload_and_pipelines (GPU scene, BVH/TLAS, pipelines), first_frame (its wall
+    // time: shaders are compiled on first use on lavapipe), to_first_image (process start to the first frame read).
+    std::vector<std::pair<std::string, double>> startup;
     uint32_t width = 0, height = 0;
     uint64_t triangles = 0, strands = 0, segments = 0;
     uint64_t fragments = 0;              // hair fragments stored
