@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.h"
 
@@ -434,6 +435,33 @@ TEST_F(Cli, LongestLegalOutputName) {
     size_t n = 0;
     for ([[maybe_unused]] auto& e : fs::directory_iterator(out())) ++n;
     EXPECT_EQ(n, 2u);  // no temporaries
+}
+
+// The stats file: per-pass times that add up to the frame's device time, and the start-up in order: each step's
+// time is positive, and process start to the first image covers every step and the first frame.
+TEST_F(Cli, StatsReportFramesAndStartUp) {
+    fs::path stats = out() / "stats.json";
+    CliRun r = run("-q --width 64 --height 48 --shadow-res 256 --frames 2 -o " + quoted(out() / "a.png") + " --stats " +
+                   quoted(stats));
+    ASSERT_EQ(r.status, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(read_file(stats));
+    double sum = 0.0;
+    for (auto& [name, ms] : j["passes_ms"].items()) {
+        EXPECT_GE(ms.get<double>(), 0.0) << name;
+        sum += ms.get<double>();
+    }
+    EXPECT_NEAR(sum, j["gpu_ms"].get<double>(), 1e-6 * sum + 1e-9);
+    EXPECT_TRUE(j["passes_ms"].contains("strands.shade")) << j.dump();
+    const nlohmann::json& s = j["startup_ms"];
+    double steps = 0.0;
+    for (const char* k : {"scene_file", "device", "geometry", "upload_and_pipelines", "first_frame"}) {
+        ASSERT_TRUE(s.contains(k)) << k << " in " << s.dump();
+        EXPECT_GT(s[k].get<double>(), 0.0) << k;
+        steps += s[k].get<double>();
+    }
+    EXPECT_GE(s["to_first_image"].get<double>(), steps) << s.dump();
+    EXPECT_EQ(j["width"], 64);
+    EXPECT_EQ(j["segments"].get<uint64_t>() > 0, true);
 }
 
 // --- good runs ---
