@@ -49,6 +49,7 @@ layout(set = 0, binding = FF_B_TILE_ENTRIES, std430) readonly buffer Entries { u
 layout(set = 0, binding = FF_B_TILE_OUT_COLOR, std430) writeonly buffer OutColor { vec4 out_color[]; };
 layout(set = 0, binding = FF_B_TILE_OUT_DEPTH, std430) writeonly buffer OutDepth { float out_depth[]; };
 layout(set = 0, binding = FF_B_TILE_STATS, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = FF_B_TILE_REDO, std430) buffer Redo { uint redo[]; };  // FF_TILES_* (ff_shared.h)
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 #include "strand_geometry.glsl"
@@ -96,8 +97,14 @@ void write_pixel(uint pix, vec4 P, float depth) {
 void main() {
     GpuCamera cam = frame.camera;
     uint tid = gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID;
-    uvec2 tile = uvec2(gl_WorkGroupID.x, gl_WorkGroupID.y + pc.row0);
-    uint t = tile.y * pc.tiles_x + tile.x;
+    // The first run resolves every tile of the band; the redo run the tiles the first listed.
+    const bool redo_run = pc.mode == FF_TILES_REDO;
+    const uint listed = gl_WorkGroupID.y * FF_REDO_ROW + gl_WorkGroupID.x;
+    if (redo_run && listed >= redo[FF_REDO_COUNT]) return;  // the last row of the grid is partly empty
+    uint t = redo_run ? redo[FF_REDO_LIST + listed] : (gl_WorkGroupID.y + pc.row0) * pc.tiles_x + gl_WorkGroupID.x;
+    // (The first run's tile comes from the workgroup's id: no per-lane division that lavapipe would redo after
+    // every barrier.)
+    uvec2 tile = redo_run ? uvec2(t % pc.tiles_x, t / pc.tiles_x) : uvec2(gl_WorkGroupID.x, gl_WorkGroupID.y + pc.row0);
     ivec2 origin = ivec2(tile * FF_STRAND_TILE);
     uvec2 px = tile * FF_STRAND_TILE + uvec2(tid % FF_STRAND_TILE, tid / FF_STRAND_TILE);
     bool inside = px.x < cam.size.x && px.y < cam.size.y;
@@ -108,6 +115,9 @@ void main() {
     uint start = offsets[t] - pc.base;
     // A tile row with more entries than the buffer holds lost its last ones in binning (counted there).
     uint n = min(counts[t], start < pc.capacity ? pc.capacity - start : 0u);
+    // The entries in order so far (strand_sort.comp): the first run's sort orders the front `prefix` only.
+    const bool sorted = pc.method == FF_HAIR_BLEND || pc.method == FF_HAIR_UNSORTED;
+    const uint limit = sorted && !redo_run ? tile_prefix(n, pc.prefix) : n;
     if (n == 0u) {
         // No hair here: the hairless layer over the background, without the workgroup's set-up and
         // barriers (n is the same for the whole workgroup). Most of a frame's tiles are such.
@@ -147,7 +157,7 @@ void main() {
     bool more_behind = false;  // mask: hair reaches the pixel behind what filled its samples
     uint batches = 0u;
     uint b = 0u;
-    while (b < n) {
+    while (b < limit) {
         // 1. Fragments: invocation e builds entry b + e's footprint and counts the pixels it may touch.
         uint e = tid;
         bool was_done = done;
@@ -172,7 +182,7 @@ void main() {
         // (the rest is the next batch's; entry 0 always fits: FF_TILE_FRAGMENTS >= GROUP).
         uint incl = subgroupInclusiveAdd(touch);
         if (gl_SubgroupInvocationID == gl_SubgroupSize - 1u) sh_sum[gl_SubgroupID] = incl;
-        if (tid == 0u) sh_stop = min(uint(FF_TILE_BATCH), n - b);
+        if (tid == 0u) sh_stop = min(uint(FF_TILE_BATCH), limit - b);
         barrier();
         uint first = incl - touch;
         for (uint g = 0u; g < gl_SubgroupID; ++g) first += sh_sum[g];
@@ -334,6 +344,19 @@ void main() {
             tile_done = b < n;
             break;
         }
+    }
+
+    // The sorted front ran out before every pixel was done: the tile is listed for the redo run (its sort is
+    // finished, then it is resolved again from the front) and writes nothing now.
+    if (b < n && !tile_done) {
+        if (tid == 0u) {
+            uint slot = atomicAdd(redo[FF_REDO_COUNT], 1u);
+            redo[FF_REDO_LIST + slot] = t;  // at most one slot per tile of the band: the buffer holds every tile
+            atomicMax(redo[0], min(slot + 1u, FF_REDO_ROW));
+            atomicMax(redo[1], slot / FF_REDO_ROW + 1u);
+            atomicAdd(stats[FF_STAT_TILES_REDONE], 1u);
+        }
+        return;
     }
 
     // Counters: one atomic per subgroup.

@@ -40,6 +40,7 @@ std::string stats_json(const FrameStats& s) {
         {"tiles_done", s.tiles_done},
         {"hidden", s.hidden},
         {"entry_overflow", s.entry_overflow},
+        {"tiles_redone", s.tiles_redone},
         {"device_bytes", s.device_bytes},
         {"device_allocations", s.device_allocations},
         {"lod",

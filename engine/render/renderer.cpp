@@ -219,15 +219,21 @@ std::vector<Renderer::Step> Renderer::visibility_steps(const std::vector<TileBan
             steps.push_back({"strands.bin", [this, band, method](VkCommandBuffer cmd) {
                                  tiles_->record_bin(cmd, frame_, *gpu_, hair_list(), band, method);
                              }});
-            if (TilePass::needs_sort(method))
-                steps.push_back({"strands.sort", [this, band, method](VkCommandBuffer cmd) {
-                                     tiles_->record_sort(cmd, hair_list(), band, method);
+            // The sort orders each tile's front entries; the tiles that need more are sorted and resolved again.
+            const bool sorted = TilePass::needs_sort(method);
+            const uint32_t prefix = sorted ? settings_.tile_sort_prefix : 0;
+            for (uint32_t run : {FF_TILES_FIRST, FF_TILES_REDO}) {
+                if (run == FF_TILES_REDO && prefix == 0) break;
+                if (sorted)
+                    steps.push_back({"strands.sort", [this, band, method, run, prefix](VkCommandBuffer cmd) {
+                                         tiles_->record_sort(cmd, hair_list(), band, method, run, prefix);
+                                     }});
+                steps.push_back({"strands.tile", [this, band, method, vis, k, run, prefix](VkCommandBuffer cmd) {
+                                     tiles_->record_resolve(cmd, frame_, *gpu_, hair_list(), strands_.intensity,
+                                                            surface_color_, surface_depth_, out_color_, out_depth_,
+                                                            band, method, vis, k, run, prefix);
                                  }});
-            steps.push_back({"strands.tile", [this, band, method, vis, k](VkCommandBuffer cmd) {
-                                 tiles_->record_resolve(cmd, frame_, *gpu_, hair_list(), strands_.intensity,
-                                                        surface_color_, surface_depth_, out_color_, out_depth_, band,
-                                                        method, vis, k);
-                             }});
+            }
         }
         return steps;
     }
@@ -372,6 +378,7 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             s.tiles_done = c[FF_STAT_TILES_DONE];
             s.hidden = c[FF_STAT_HIDDEN];
             s.entry_overflow = c[FF_STAT_ENTRY_OVERFLOW];
+            s.tiles_redone = c[FF_STAT_TILES_REDONE];
             s.pool_bytes = tiles_->entries.size;
             s.visibility_bytes = tiles_->bytes();
         } else {

@@ -41,6 +41,9 @@ struct RenderSettings {
                                      // independent: fragments blended exactly (front to back), the rest merged;
                                      // mask: no limit (a pixel stops when its samples are covered)
     uint64_t fragment_budget = 256ull << 20;  // bytes for the tile entries / fragment node pool (capped by the device)
+    // Tiles: the entries each tile's first sort puts in order (README "Strand visibility"); a tile that needs
+    // more is sorted in full and resolved again. 0 sorts every entry at once. Speed only: the image is the same.
+    uint32_t tile_sort_prefix = 512;
     // Shadow biases, in shadow texels (README "Shadows"): meshes move the lookup point along the
     // normal and subtract a depth bias; strands subtract a depth bias only.
     float mesh_normal_offset = 1.5f;
@@ -97,6 +100,7 @@ struct FrameStats {
     uint64_t tiles_done = 0;             // tiles that stopped before their last entry
     uint64_t hidden = 0;                 // mask: fragments whose samples were all covered already
     uint64_t entry_overflow = 0;         // entries dropped: one tile row exceeded the entry buffer
+    uint64_t tiles_redone = 0;           // tiles that needed more than their sorted front entries (resolved twice)
     uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
     uint64_t device_bytes = 0;           // device memory held by the context at the frame's end (all buffers, images)
     uint32_t device_allocations = 0;     // and in how many allocations

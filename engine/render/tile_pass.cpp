@@ -33,6 +33,10 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     FF_TRY(r, vk::Buffer::create(ctx, uint64_t(p.tiles_y) * 4, 0, vk::Memory::host, "tile row totals"));
     FF_TRY(e, vk::Buffer::create(ctx, 4096 * sizeof(glm::uvec2), 0, vk::Memory::gpu, "tile entries"));
     FF_TRY(s, vk::Buffer::create(ctx, FF_STAT_COUNT * 4, 0, vk::Memory::host, "tile statistics"));
+    // One list slot per tile: a tile is listed at most once per band.
+    FF_TRY(redo, vk::Buffer::create(ctx, (FF_REDO_LIST + tiles) * 4, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::Memory::gpu,
+                                    "tiles to redo"));
+    p.redo = std::move(redo);
     p.counts = std::move(c);
     p.offsets = std::move(o);
     p.cursor = std::move(u);
@@ -40,7 +44,9 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     p.entries = std::move(e);
     p.stats = std::move(s);
     FF_TRY(bin, vk::Pipeline::compute(ctx, shaders::strand_bin));
-    FF_TRY(sort, vk::Pipeline::compute(ctx, shaders::strand_sort));
+    FF_TRY(sort, vk::Pipeline::compute(ctx, shaders::strand_sort, {FF_LINEAR_GROUP}));
+    FF_TRY(sort_redo, vk::Pipeline::compute(ctx, shaders::strand_sort, {1u}));  // one listed tile per group
+    p.sort_redo_ = std::move(sort_redo);
     p.sort_ = std::move(sort);
     FF_TRY(scan, vk::Pipeline::compute(ctx, shaders::strand_scan));
     FF_TRY(tile, vk::Pipeline::compute(ctx, shaders::strand_tile));
@@ -51,7 +57,7 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
 }
 
 uint64_t TilePass::bytes() const {
-    return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size;
+    return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size + redo.size;
 }
 
 gpu::GpuTilePush TilePass::push_for(const DrawList* list, uint32_t method) const {
@@ -131,6 +137,11 @@ gpu::GpuTilePush TilePass::band_push(const DrawList* list, const TileBand& band,
 
 void TilePass::record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                           const TileBand& band, uint32_t method) {
+    // The band's redo list starts empty: dispatch arguments (0, 1, 1), count 0.
+    vkCmdFillBuffer(cmd, redo.handle, 0, 4, 0);
+    vkCmdFillBuffer(cmd, redo.handle, 4, 8, 1);
+    vkCmdFillBuffer(cmd, redo.handle, 12, 4, 0);
+    vk::barrier(cmd);
     if (!list || list->capacity_segments == 0) return;
     bind_bin(cmd, frame, scene, *list, cursor);
     bin_.push(cmd, band_push(list, band, method));
@@ -138,11 +149,19 @@ void TilePass::record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const Gp
     vk::barrier(cmd);
 }
 
-void TilePass::record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method) {
-    sort_.bind(cmd, {vk::at(FF_B_SORT_COUNTS, &counts), vk::at(FF_B_SORT_OFFSETS, &offsets),
-                     vk::at(FF_B_SORT_ENTRIES, &entries)});
-    sort_.push(cmd, band_push(list, band, method));
-    vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
+void TilePass::record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method,
+                           uint32_t run, uint32_t prefix) {
+    const vk::Pipeline& pipe = run == FF_TILES_REDO ? sort_redo_ : sort_;
+    pipe.bind(cmd, {vk::at(FF_B_SORT_COUNTS, &counts), vk::at(FF_B_SORT_OFFSETS, &offsets),
+                    vk::at(FF_B_SORT_ENTRIES, &entries), vk::at(FF_B_SORT_REDO, &redo)});
+    gpu::GpuTilePush push = band_push(list, band, method);
+    push.mode = run;
+    push.prefix = prefix;
+    pipe.push(cmd, push);
+    if (run == FF_TILES_REDO)
+        vkCmdDispatchIndirect(cmd, redo.handle, 0);  // one group per listed tile
+    else
+        vkCmdDispatch(cmd, linear_groups((band.row1 - band.row0) * tiles_x), 1, 1);
     vk::barrier(cmd);
 }
 
@@ -150,10 +169,12 @@ void TilePass::record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, cons
                               const DrawList* list, const vk::Buffer& intensity, const vk::Buffer& surface_color,
                               const vk::Buffer& surface_depth, const vk::Buffer& out_color,
                               const vk::Buffer& out_depth, const TileBand& band, uint32_t method,
-                              uint32_t visibility, uint32_t max_per_pixel) {
+                              uint32_t visibility, uint32_t max_per_pixel, uint32_t run, uint32_t prefix) {
     gpu::GpuTilePush push = band_push(list, band, method);
     push.visibility = visibility;
     push.max_per_pixel = max_per_pixel;
+    push.mode = run;
+    push.prefix = prefix;
     // Without hair the segments, colours and intensities are never read; any buffer binds.
     const vk::Buffer& seg = list ? list->segments : scene.points;
     using vk::at;
@@ -162,9 +183,12 @@ void TilePass::record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, cons
                      at(FF_B_TILE_SURF_COLOR, &surface_color), at(FF_B_TILE_SURF_DEPTH, &surface_depth),
                      at(FF_B_TILE_COUNTS, &counts), at(FF_B_TILE_OFFSETS, &offsets), at(FF_B_TILE_ENTRIES, &entries),
                      at(FF_B_TILE_OUT_COLOR, &out_color), at(FF_B_TILE_OUT_DEPTH, &out_depth),
-                     at(FF_B_TILE_STATS, &stats)});
+                     at(FF_B_TILE_STATS, &stats), at(FF_B_TILE_REDO, &redo)});
     tile_.push(cmd, push);
-    vkCmdDispatch(cmd, tiles_x, band.row1 - band.row0, 1);
+    if (run == FF_TILES_REDO)
+        vkCmdDispatchIndirect(cmd, redo.handle, 0);  // one workgroup per listed tile
+    else
+        vkCmdDispatch(cmd, tiles_x, band.row1 - band.row0, 1);
     vk::barrier(cmd);
 }
 

@@ -35,11 +35,14 @@ public:
     void record_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                     const TileBand& band, uint32_t method);
     static bool needs_sort(uint32_t method) { return method == FF_HAIR_BLEND || method == FF_HAIR_UNSORTED; }
-    void record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method);
+    // run: FF_TILES_FIRST (every tile of the band; the sort orders each tile's front `prefix` entries, 0: all)
+    // or FF_TILES_REDO (the tiles the first resolve listed: their sort finished, then resolved again).
+    void record_sort(VkCommandBuffer cmd, const DrawList* list, const TileBand& band, uint32_t method, uint32_t run,
+                     uint32_t prefix);
     void record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                         const vk::Buffer& intensity, const vk::Buffer& surface_color, const vk::Buffer& surface_depth,
                         const vk::Buffer& out_color, const vk::Buffer& out_depth, const TileBand& band,
-                        uint32_t method, uint32_t visibility, uint32_t max_per_pixel);
+                        uint32_t method, uint32_t visibility, uint32_t max_per_pixel, uint32_t run, uint32_t prefix);
 
     const uint32_t* counters() const { return static_cast<const uint32_t*>(stats.mapped); }  // FF_STAT_*
     uint64_t bytes() const;  // device memory of the tiled visibility now
@@ -47,13 +50,14 @@ public:
     uint32_t width = 0, height = 0, tiles_x = 0, tiles_y = 0;
     uint64_t budget_entries = 0;  // the most entries the budget allows
     vk::Buffer counts, offsets, cursor, row_ends, entries, stats;
+    vk::Buffer redo;  // the tiles to resolve again (ff_shared.h FF_TILES_*): dispatch arguments, then the list
 
 private:
     void bind_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
                   const vk::Buffer& cursor_or_counts);
     gpu::GpuTilePush push_for(const DrawList* list, uint32_t method) const;
     gpu::GpuTilePush band_push(const DrawList* list, const TileBand& band, uint32_t method) const;
-    vk::Pipeline bin_, scan_, tile_, sort_;
+    vk::Pipeline bin_, scan_, tile_, sort_, sort_redo_;
 };
 
 }  // namespace ff

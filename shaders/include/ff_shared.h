@@ -176,6 +176,7 @@ FF_STRUCT(GpuFragment) {
 #define FF_STAT_TILES_DONE 9     // tiles: tiles that stopped before their last entry (every pixel done)
 #define FF_STAT_HIDDEN 10        // tiles, mask visibility: fragments whose samples were all covered already
 #define FF_STAT_ENTRY_OVERFLOW 11 // tiles: entries dropped because one tile row exceeded the entry buffer
+#define FF_STAT_TILES_REDONE 12  // tiles: tiles that needed more than their sorted prefix (resolved twice)
 #define FF_STAT_COUNT 16
 
 // Tiled strand visibility (strand_bin.comp, strand_scan.comp, strand_tile.comp; README "Strand
@@ -196,6 +197,25 @@ FF_STRUCT(GpuFragment) {
 // strand_bin.comp's two walks.
 #define FF_BIN_COUNT 0u
 #define FF_BIN_WRITE 1u
+// strand_sort.comp and strand_tile.comp run twice per band (GpuTilePush.mode). First every tile: the sort puts
+// only the front `prefix` entries in order (the rest stays a heap), and a tile that uses them all before it is
+// done stops without writing and is listed in the redo buffer. Then the listed tiles only: the sort finishes
+// their order, the tile pass resolves them again from the front. Early termination means most tiles never
+// read past their front entries, so most of the full sort is saved; the image is the full sort's.
+#define FF_TILES_FIRST 0u
+#define FF_TILES_REDO 1u
+// The redo buffer: indirect dispatch arguments (x, y, 1) for one workgroup per listed tile, the listed count,
+// then the listed tiles. A dispatch holds at most FF_REDO_ROW groups per dimension, so list entry i is group
+// (i % FF_REDO_ROW, i / FF_REDO_ROW); x and y grow by atomicMax as tiles are listed.
+#define FF_REDO_COUNT 3u
+#define FF_REDO_LIST 4u
+#define FF_REDO_ROW 65535u
+#ifndef __cplusplus
+// The entries of an n-entry tile that its first sort puts in order: all of a tile of up to 2 x prefix (sorting
+// them costs little more than the front, and such tiles often never fill: a redo would resolve them twice),
+// the front `prefix` of a larger one (prefix 0: all).
+uint tile_prefix(uint n, uint prefix) { return prefix == 0u || n <= 2u * prefix ? n : prefix; }
+#endif
 
 // Push constants of the tiled passes (strand_bin, strand_scan, strand_sort, strand_tile).
 FF_STRUCT(GpuTilePush) {
@@ -209,8 +229,8 @@ FF_STRUCT(GpuTilePush) {
     uint method;         // FF_HAIR_*
     uint visibility;     // FF_VIS_*
     uint max_per_pixel;  // independent visibility: fragments blended exactly, the rest merged behind them
-    uint mode;           // strand_bin.comp: FF_BIN_*
-    uint unused;
+    uint mode;           // strand_bin.comp: FF_BIN_*; strand_sort.comp, strand_tile.comp: FF_TILES_*
+    uint prefix;         // strand_sort.comp, strand_tile.comp: entries sorted in the first run (0: all)
 };
 
 // ---- Shader interfaces ----------------------------------------------------------------------------
@@ -373,7 +393,8 @@ FF_PUSH(GpuStrandPush) {
 #define FF_B_SORT_COUNTS 0
 #define FF_B_SORT_OFFSETS 1
 #define FF_B_SORT_ENTRIES 2
-#define FF_BINDINGS_SORT 3
+#define FF_B_SORT_REDO 3
+#define FF_BINDINGS_SORT 4
 // strand_tile.comp
 #define FF_B_TILE_POINTS 1
 #define FF_B_TILE_COLORS 2
@@ -387,7 +408,8 @@ FF_PUSH(GpuStrandPush) {
 #define FF_B_TILE_OUT_COLOR 10
 #define FF_B_TILE_OUT_DEPTH 11
 #define FF_B_TILE_STATS 12
-#define FF_BINDINGS_TILE 13
+#define FF_B_TILE_REDO 13
+#define FF_BINDINGS_TILE 14
 
 // Triangles, global ids: 3 consecutive vec4 positions (w of the first = mesh index) and 3 normals.
 // Per mesh: albedo.

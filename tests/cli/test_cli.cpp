@@ -56,7 +56,8 @@ protected:
     fs::path in() const { return dir_ / "in"; }
     fs::path out() const { return dir_ / "out"; }
 
-    CliRun run(const std::string& args) {
+    // peak_kib: also the run's peak resident memory (cli_test::system_with_peak).
+    CliRun run(const std::string& args, long* peak_kib = nullptr) {
         CliRun r;
         fs::path err = dir_ / "stderr.txt";
         std::string cmd = quoted(binary());
@@ -65,7 +66,7 @@ protected:
         cmd += " 2> ";
         cmd += quoted(err);
         cmd += " > /dev/null";
-        int s = std::system(cmd.c_str());
+        int s = peak_kib ? cli_test::system_with_peak(cmd, peak_kib) : std::system(cmd.c_str());
         r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + (WIFSIGNALED(s) ? WTERMSIG(s) : 0);
         r.err = read_file(err);
         std::istringstream ls(r.err);
@@ -298,8 +299,9 @@ TEST_F(Cli, BothAppsTakeTheSameSettings) {
                                 viewer = long_flags(read_file(dir_ / "view.txt"));
     // The apps' own: filiform-render's output and timing, filiform-view's scripted mode.
     const std::set<std::string> render_only = {"--output", "--width", "--height", "--frames", "--stats"};
-    for (const std::string& f : render)
+    for (const std::string& f : render) {
         if (!render_only.count(f)) EXPECT_TRUE(viewer.count(f)) << f << " is in filiform-render --help only";
+    }
     EXPECT_TRUE(viewer.count("--screenshot") && viewer.count("--orbit"));
     for (const char* bad : {"--pcf 40", "--spp 5", "--lod-px 0", "--visibility z", "--dom-growth 0.5"}) {
         const std::string r = " " + std::string(bad) + " 2> " + quoted(dir_ / "err.txt");
@@ -382,25 +384,21 @@ TEST_F(Cli, HairOverTheDeviceBudgetNamesTheEntry) {
 }
 
 // Soak: `--frames 300` of a small scene, the shadow buffers remade every frame, peaks at the resident memory of
-// `--frames 30` (the children's rusage peak: the short run's after it, the larger of the two after the long
-// one); a leak of 30 KiB a frame would show as 8 MiB.
+// Soak: 300 frames of a small scene (shadow buffers remade every frame) peak at the resident memory that 30 do:
+// each run's peak is its own process tree's (cli_test::system_with_peak), so a leak of 30 KiB a frame would show
+// as 8 MiB.
 TEST_F(Cli, ManyFramesHoldMemoryFlat) {
-    auto peak_kib = [] {
-        rusage u{};
-        getrusage(RUSAGE_CHILDREN, &u);
-        return long(u.ru_maxrss);
-    };
     const std::string args =
         " " + scene(R"({"camera": {"eye": [0, 0.2, 2], "target": [0, 0, 0], "width": 48, "height": 32},
                        "lights": [{"type": "directional", "direction": [-0.5, -1, -0.3]}],
                        "meshes": [{"shape": "sphere", "radius": 0.3, "subdivisions": 12}],
                        "hair": [{"generator": "scalp", "count": 300, "segments": 6, "length": 0.3}]})") +
         " -q --shadow-res 256 --shadow-cache off -o " + quoted(out() / "image.png");
-    ASSERT_EQ(run("--frames 30" + args).status, 0);
-    const long short_peak = peak_kib();
-    CliRun r = run("--frames 300" + args);
+    long short_peak = 0, long_peak = 0;
+    ASSERT_EQ(run("--frames 30" + args, &short_peak).status, 0);
+    CliRun r = run("--frames 300" + args, &long_peak);
     ASSERT_EQ(r.status, 0) << r.err;
-    const long long_peak = peak_kib();
+    ASSERT_GT(short_peak, 0);
     EXPECT_LT(long_peak - short_peak, 8 * 1024) << "peak resident memory " << short_peak / 1024
                                                 << " MiB after 30 frames, " << long_peak / 1024 << " MiB after 300";
     std::printf("[ soak     ] filiform-render peak resident memory: %ld MiB after 30 frames, %ld MiB after 300\n",

@@ -61,13 +61,14 @@ protected:
     // Runs a build binary with the validation layer on; under xvfb-run when `x11`. The display
     // search starts at a number derived from the process id, so that tests run in parallel (ctest -j)
     // do not race for the same free display.
-    ViewerRun run(const std::string& binary, const std::string& args, bool x11) {
+    // peak_kib: also the run's peak resident memory, Xvfb's included (cli_test::system_with_peak).
+    ViewerRun run(const std::string& binary, const std::string& args, bool x11, long* peak_kib = nullptr) {
         fs::path err = dir_ / "stderr.txt";
         std::string cmd = "cd " + quoted(dir_) + " && ";
         if (x11) cmd += "xvfb-run -a -n " + std::to_string(100 + getpid() % 800) + " ";
         cmd += "env FF_VALIDATION=1 XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
                quoted(cli_test::app(binary.c_str())) + " " + args + " 2>" + quoted(err) + " >/dev/null";
-        int raw = std::system(cmd.c_str());
+        int raw = peak_kib ? cli_test::system_with_peak(cmd, peak_kib) : std::system(cmd.c_str());
         ViewerRun r;
         r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
         r.err = read_file(err);
@@ -120,22 +121,17 @@ TEST_F(Viewer, ResizeAndOrbitRunClean) {
 }
 
 // Soak: 300 scripted frames orbiting a full turn (preview frames, the full frame at the end) peak at the
-// same resident memory as 30 do. The peak is read from the children's rusage (the largest waited-for
-// descendant so far: the short run's peak after it, the larger of the two after the long one), so a leak of
+// same resident memory as 30 do. Each run's peak is its own process tree's (cli_test::system_with_peak; it once
+// read the test binary's children so far, which let an earlier, larger run hide any growth), so a leak of
 // 50 KiB a frame would show as 13 MiB.
 TEST_F(Viewer, SoakHoldsMemoryFlat) {
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
-    auto peak_kib = [] {
-        rusage u{};
-        getrusage(RUSAGE_CHILDREN, &u);
-        return long(u.ru_maxrss);
-    };
-    ViewerRun a = run("filiform-view", "scene.json --frames 30 --orbit 36 -q", true);
+    long short_peak = 0, long_peak = 0;
+    ViewerRun a = run("filiform-view", "scene.json --frames 30 --orbit 36 -q", true, &short_peak);
     ASSERT_EQ(a.status, 0) << a.err;
-    const long short_peak = peak_kib();
-    ViewerRun b = run("filiform-view", "scene.json --frames 300 --orbit 360 -q", true);
+    ViewerRun b = run("filiform-view", "scene.json --frames 300 --orbit 360 -q", true, &long_peak);
     ASSERT_EQ(b.status, 0) << b.err;
-    const long long_peak = peak_kib();
+    ASSERT_GT(short_peak, 0);
     EXPECT_LT(long_peak - short_peak, 16 * 1024) << "peak resident memory " << short_peak / 1024 << " MiB after 30 frames, "
                                                   << long_peak / 1024 << " MiB after 300";
     std::printf("[ soak     ] viewer peak resident memory: %ld MiB after 30 frames, %ld MiB after 300\n",

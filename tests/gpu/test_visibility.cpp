@@ -213,6 +213,37 @@ TEST_F(Visibility_, TilingIsInvisible) {
     }
 }
 
+// The first sort orders only each tile's front entries (RenderSettings::tile_sort_prefix); a tile that needs more
+// is sorted in full and resolved again. Nothing of that shows: the image is the full sort's, exactly, for both
+// visibilities and both ordered methods, whether tiles stop inside their sorted front or need a redo.
+TEST_F(Visibility_, SortedFrontRunningOutIsInvisible) {
+    GeoBuilder b = tiling_scene();
+    // Opaque strands in front of the piled tile (2, 1), wide enough to fill it: it stops within its front.
+    for (int i = 0; i < 20; ++i) {
+        const float y = 0.5f * H - 7.0f - 0.5f * float(i);
+        const float z = 20.0f + 0.01f * float(i);  // nearer the eye (at +z) than the pile
+        b.strand(test::line({column_x(15.0f), y, z}, {column_x(25.0f), y, z}, 2),
+                 2.0f, glm::vec3(1.0f), 0.0f, b.material(glm::vec3(0.3f, 0.6f, 0.2f)));
+    }
+    Scene s = matte_scene(test::square_camera(W, H, float(W)));
+    for (Visibility v : {Visibility::mask, Visibility::independent}) {
+        for (Method m : {Method::blend, Method::unsorted}) {
+            RenderSettings all = with(v, m), front = with(v, m);
+            all.tile_sort_prefix = 0;
+            front.tile_sort_prefix = 8;  // tiles of more than 16 entries sort their first 8 only
+            FrameStats st_all, st_front;
+            const FrameImage a = render(s, b.g, all, &st_all);
+            const FrameImage f = render(s, b.g, front, &st_front);
+            EXPECT_EQ(max_difference(a, f), 0.0) << "visibility " << int(v) << " method " << int(m);
+            EXPECT_EQ(st_all.tiles_redone, 0u);
+            EXPECT_GT(st_front.tiles_redone, 0u) << "some tile must need more than its front";
+            EXPECT_LT(st_front.tiles_redone, st_front.tiles);
+            EXPECT_EQ(st_front.fragments, st_all.fragments) << "a redone tile counts its fragments once";
+            EXPECT_GT(st_front.tiles_done, 0u) << "visibility " << int(v) << " method " << int(m);
+        }
+    }
+}
+
 // A budget far below the frame's entries: the frame runs in bands of tile rows, with the same image;
 // a row that alone exceeds the buffer drops entries, counted, without writing out of bounds (the
 // validation layer watches).
