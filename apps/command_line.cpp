@@ -29,6 +29,13 @@ std::optional<std::string> positive(const char* v, uint32_t& dst) {
     return std::nullopt;
 }
 
+std::optional<std::string> positive_override(const char* v, std::optional<uint32_t>& dst) {
+    uint32_t x;
+    if (auto e = positive(v, x)) return e;
+    dst = x;
+    return std::nullopt;
+}
+
 const std::vector<AppOption>& app_options() {
     using R = std::optional<std::string>;
     static const std::vector<AppOption> table = {
@@ -37,20 +44,10 @@ const std::vector<AppOption>& app_options() {
           [](const char* v, CommandLine& c) { return file_name(v, c.output); }},
          true, false, true},
         {{"--width", "W", "override the scene camera's width, pixels",
-          [](const char* v, CommandLine& c) -> R {
-              uint32_t x;
-              if (auto e = positive(v, x)) return e;
-              c.width = x;
-              return std::nullopt;
-          }},
+          [](const char* v, CommandLine& c) { return positive_override(v, c.width); }},
          true, false, true},
         {{"--height", "H", "override the scene camera's height, pixels",
-          [](const char* v, CommandLine& c) -> R {
-              uint32_t x;
-              if (auto e = positive(v, x)) return e;
-              c.height = x;
-              return std::nullopt;
-          }},
+          [](const char* v, CommandLine& c) { return positive_override(v, c.height); }},
          true, false, true},
         {{"--frames", "N", "render N frames; N > 1 reports per-pass medians of frames 2..N",
           [](const char* v, CommandLine& c) { return positive(v, c.frames); }},
