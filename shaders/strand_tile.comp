@@ -82,9 +82,41 @@ bool may_touch(SegmentRaster r, vec2 c) {
     return abs(dot(rel, vec2(-r.a.y, r.a.x))) <= reach && along >= -reach && along <= r.slen + reach;
 }
 
-bool pixel_done(uvec2 bits, int x, int y) {
-    uint p = uint(y * FF_STRAND_TILE + x);
-    return ((p < 32u ? bits.x : bits.y) & (1u << (p & 31u))) != 0u;
+// The pixels of the tile (bit y * 8 + x) within [lo, hi] that may_touch accepts, row by row: in each row the
+// centres within reach of the centre line form an interval of x (the intersection of two slabs). Conservative
+// by a thousandth of a pixel, which keeps no pixel out that may_touch lets in (the footprint is within 0.71 px
+// of every centre it touches; may_touch adds 0.75).
+uvec2 touch_mask(SegmentRaster r, ivec2 origin, ivec2 lo, ivec2 hi) {
+    const float BIG = 1e9;
+    float reach = r.reach + 0.751;
+    vec2 o = vec2(origin) + 0.5 - r.s0.xy;  // pixel (0, 0)'s centre relative to s0
+    uvec2 m = uvec2(0u);
+    for (int y = 0; y < FF_STRAND_TILE; ++y) {
+        float dy = o.y + float(y);
+        // Across: |a.x dy - a.y u| <= reach; along: -reach <= a.x u + a.y dy <= slen + reach (u: x offset).
+        float c1 = r.a.x * dy, c2 = r.a.y * dy;
+        float l1 = -BIG, h1 = BIG, l2 = -BIG, h2 = BIG;
+        if (abs(r.a.y) > 1e-6) {
+            float u0 = (c1 - reach) / r.a.y, u1 = (c1 + reach) / r.a.y;
+            l1 = min(u0, u1);
+            h1 = max(u0, u1);
+        } else if (abs(c1) > reach) {
+            l1 = BIG;
+        }
+        if (abs(r.a.x) > 1e-6) {
+            float u0 = (-reach - c2) / r.a.x, u1 = (r.slen + reach - c2) / r.a.x;
+            l2 = min(u0, u1);
+            h2 = max(u0, u1);
+        } else if (c2 < -reach || c2 > r.slen + reach) {
+            l2 = BIG;
+        }
+        // Pixel x's centre offset is o.x + x: x in [ceil(lo_u - o.x), floor(hi_u - o.x)].
+        ivec2 xr = floor_int(vec2(-(max(l1, l2) - o.x), min(h1, h2) - o.x));
+        int xl = max(-xr.x, lo.x), xh = min(xr.y, hi.x);
+        uint bits = xl <= xh && y >= lo.y && y <= hi.y ? (0xffu >> uint(7 - xh)) & (0xffu << uint(xl)) : 0u;
+        if (y < 4) m.x |= bits << uint(8 * y); else m.y |= bits << uint(8 * (y - 4));
+    }
+    return m;
 }
 
 // Writes pixel pix: the premultiplied hair-and-surface colour P over the background, and its depth.
@@ -198,15 +230,18 @@ void main() {
             const Footprint f = r.f;
             vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
             float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
-            for (int y = lo.y; y <= hi.y; ++y) {
-                for (int x = lo.x; x <= hi.x; ++x) {
+            // The pixels to visit, as a mask: the cheap test over the bounding box first, so that the costly
+            // body below runs once per candidate (lanes of a SIMD chunk share its iterations: the body
+            // costs the same for one active lane as for eight).
+            uvec2 cand = touch_mask(r, origin, lo, hi);
+            behind = cand & done_bits;
+            cand &= ~done_bits;
+            while (cand != uvec2(0u)) {
+                {
+                    uint p = cand.x != 0u ? uint(findLSB(cand.x)) : 32u + uint(findLSB(cand.y));
+                    if (cand.x != 0u) cand.x &= cand.x - 1u; else cand.y &= cand.y - 1u;
+                    int x = int(p & 7u), y = int(p >> 3u);
                     vec2 pxl = vec2(origin + ivec2(x, y));
-                    if (!may_touch(r, pxl + 0.5)) continue;
-                    if (pixel_done(done_bits, x, y)) {
-                        uint p = uint(y * FF_STRAND_TILE + x);
-                        if (p < 32u) behind.x |= 1u << p; else behind.y |= 1u << (p - 32u);
-                        continue;
-                    }
                     float A;
                     if (pc.method == FF_HAIR_ZBUFFER) {
                         // Aliased z-buffer hair: covered, fully and opaquely, when the pixel's centre is
@@ -218,7 +253,6 @@ void main() {
                         A = footprint_coverage(f, pxl);
                     }
                     if (!(A > 0.0)) continue;
-                    uint p = uint(y * FF_STRAND_TILE + x);
                     float tt = segment_param(r, pxl + 0.5);
                     float depth = length(mix(r.P0.xyz, r.P1.xyz, tt) - cam.eye.xyz);
                     if (depth >= sh_zs[p]) {

@@ -1,7 +1,8 @@
 #version 460
 // Shader unit test: strand footprints and their exact pixel coverage (coverage.glsl), compared with a
 // polygon-clipping reference by tests/gpu/test_shaders.cpp; and the integer helpers that avoid
-// lavapipe's per-lane float-to-int conversions (floor_int, coverage_mask.glsl's span_bits).
+// lavapipe's per-lane float-to-int conversions (floor_int, coverage_mask.glsl's span_bits); and the 8 x 8
+// sample masks of a footprint's quad and caps (coverage_mask.glsl).
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 #include "coverage.glsl"
@@ -13,7 +14,7 @@ layout(set = 0, binding = 0, std430) readonly buffer Cases { vec4 cases[]; };
 layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; };
 layout(push_constant) uniform Push {
     uint count;
-    uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral; 3: floor_int, span_bits
+    uint mode;  // 0: explicit footprint; 1: segment_footprint; 2: edge_integral; 3: floor_int, span_bits; 4: masks
     uint unused0, unused1;  // (TestPush in test_shaders.cpp is four words)
 } pc;
 
@@ -36,7 +37,7 @@ void main() {
     }
     Footprint f;
     vec2 pixel;
-    if (pc.mode == 0u) {
+    if (pc.mode == 0u || pc.mode == 4u) {
         // (q0, q1), (q2, q3), (c0[0], c0[1]), (c0[2], c1[0]), (c1[1], c1[2]), (cap0, cap1, pixel)
         f.q0 = cases[b].xy;
         f.q1 = cases[b].zw;
@@ -56,6 +57,18 @@ void main() {
         vec4 s = cases[b], n = cases[b + 1u], m = cases[b + 2u], c = cases[b + 3u];
         f = segment_footprint(s.xy, s.zw, n.xy, m.x, n.zw, m.y, m.z, m.w, c.x, c.y);
         pixel = c.zw;
+    }
+    if (pc.mode == 4u) {
+        // The masks of the quad and of both caps (built whether or not the footprint has them), relative to
+        // the pixel, as 16-bit halves (exact in a float): quad, root cap, tip cap.
+        vec2 p = pixel;
+        uvec2 mq = quad_mask(f.q0 - p, f.q1 - p, f.q2 - p, f.q3 - p);
+        uvec2 m0 = pentagon_mask(f.q3 - p, f.c00 - p, f.c01 - p, f.c02 - p, f.q0 - p);
+        uvec2 m1 = pentagon_mask(f.q1 - p, f.c10 - p, f.c11 - p, f.c12 - p, f.q2 - p);
+        results[b] = vec4(uvec4(mq.x & 0xffffu, mq.x >> 16u, mq.y & 0xffffu, mq.y >> 16u));
+        results[b + 1u] = vec4(uvec4(m0.x & 0xffffu, m0.x >> 16u, m0.y & 0xffffu, m0.y >> 16u));
+        results[b + 2u] = vec4(uvec4(m1.x & 0xffffu, m1.x >> 16u, m1.y & 0xffffu, m1.y >> 16u));
+        return;
     }
     results[b] = vec4(f.q0, f.q1);
     results[b + 1u] = vec4(f.q2, f.q3);

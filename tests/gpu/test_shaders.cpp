@@ -1136,6 +1136,118 @@ TEST_F(ShaderCoverage, IntegerHelpers) {
     EXPECT_EQ(bad_span.count(), 0u) << bad_span.report();
 }
 
+// Which of a pixel's 8 x 8 samples lie in a convex polygon, exactly (in double), for the vertices as the
+// shader received them. A sample within 1e-4 px of an edge's line is ambiguous (float rounding decides it) and
+// left out of the comparison (bit set in `unsure`).
+void sample_mask_reference(const Polygon& poly, glm::dvec2 pixel, uint64_t& inside, uint64_t& unsure) {
+    inside = unsure = 0;
+    const double o = shoelace(poly) >= 0.0 ? 1.0 : -1.0;
+    for (int j = 0; j < 8; ++j) {
+        for (int i = 0; i < 8; ++i) {
+            const glm::dvec2 s = pixel + glm::dvec2((i + 0.5) / 8.0, (j + 0.5) / 8.0);
+            bool in = true, near = false;
+            for (size_t k = 0; k < poly.size(); ++k) {
+                const glm::dvec2 a = poly[k], d = poly[(k + 1) % poly.size()] - a;
+                const double len = glm::length(d);
+                if (len == 0.0) continue;
+                const double dist = o * (d.x * (s.y - a.y) - d.y * (s.x - a.x)) / len;
+                if (std::abs(dist) < 1e-4) near = true;
+                else if (dist < 0.0) in = false;
+            }
+            const uint64_t bit = uint64_t(1) << (8 * j + i);
+            if (!in) continue;  // outside some edge by more than the tolerance
+            if (near) unsure |= bit; else inside |= bit;
+        }
+    }
+}
+
+// quad_mask and pentagon_mask (coverage_mask.glsl) against exact point-in-polygon tests: 6000 random convex
+// quads of both orientations (points of ellipses from 0.005 to 3 px across, strand-like slivers among them)
+// with caps on two opposite edges, at screen positions up to +-1000 px; and axis-aligned rectangles whose
+// edges lie on sample rows and columns, on pixel borders and exactly horizontal or vertical (where the
+// shader's horizontal-edge rule decides). Every sample farther than 1e-4 px from an edge must agree.
+TEST_F(ShaderCoverage, SampleMasks) {
+    Rng rng(21);
+    std::vector<FootprintRecord> cases;
+    for (int i = 0; i < 6000; ++i) {
+        const glm::vec2 pixel(float(rng.integer(-1000, 1000)), float(rng.integer(-1000, 1000)));
+        std::array<glm::vec2, 4> q;
+        if (i % 4 == 3) {
+            // Axis-aligned: ends on sample centres (k + 0.5) / 8, pixel borders, or anywhere.
+            auto coord = [&]() {
+                switch (rng.integer(0, 2)) {
+                    case 0: return (float(rng.integer(-2, 9)) + 0.5f) / 8.0f;
+                    case 1: return float(rng.integer(0, 1));
+                    default: return rng.uniform(-0.5f, 1.5f);
+                }
+            };
+            float x0 = coord(), x1 = coord(), y0 = coord(), y1 = coord();
+            if (x0 > x1) std::swap(x0, x1);
+            if (y0 > y1) std::swap(y0, y1);
+            q = {pixel + glm::vec2(x0, y0), pixel + glm::vec2(x1, y0), pixel + glm::vec2(x1, y1),
+                 pixel + glm::vec2(x0, y1)};
+        } else {
+            const glm::vec2 centre = pixel + glm::vec2(rng.uniform(-0.5f, 1.5f), rng.uniform(-0.5f, 1.5f));
+            const float rx = rng.uniform(0.0025f, 1.5f), ry = i % 4 == 0 ? rng.uniform(0.01f, 0.2f) : rng.uniform(0.0025f, 1.5f);
+            const float rot = rng.uniform(0.0f, 2.0f * float(kPi));
+            std::array<float, 4> ang;
+            for (float& a : ang) a = rng.uniform(0.0f, 2.0f * float(kPi));
+            std::sort(ang.begin(), ang.end());
+            for (size_t k = 0; k < 4; ++k) {
+                const glm::vec2 e(rx * std::cos(ang[k]), ry * std::sin(ang[k]));
+                q[k] = centre + glm::vec2(e.x * std::cos(rot) - e.y * std::sin(rot), e.x * std::sin(rot) + e.y * std::cos(rot));
+            }
+        }
+        if (rng.chance(0.5)) std::reverse(q.begin(), q.end());
+        FootprintRecord r;
+        for (int k = 0; k < 4; ++k) r.set(k, q[size_t(k)]);
+        // Caps: half-polygons bulging out of edges q3 q0 (root) and q1 q2 (tip), as coverage.glsl builds them.
+        auto arc = [&](int cap, glm::vec2 from, glm::vec2 to) {
+            const glm::vec2 mid = 0.5f * (from + to), half = 0.5f * (to - from);
+            const glm::vec2 centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
+            glm::vec2 out(-half.y, half.x);
+            if (glm::dot(out, mid - centre) < 0.0f) out = -out;
+            out *= rng.uniform(0.1f, 1.0f);
+            for (int j = 0; j < 3; ++j) {
+                const float a = float(kPi) * 0.25f * float(j + 1);
+                r.set(4 + 3 * cap + j, mid - half * std::cos(a) + out * std::sin(a));
+            }
+        };
+        arc(0, q[3], q[0]);
+        arc(1, q[1], q[2]);
+        r.v[5] = glm::vec4(1.0f, 1.0f, pixel.x, pixel.y);
+        cases.push_back(r);
+    }
+    std::vector<glm::vec4> in;
+    for (const FootprintRecord& r : cases) in.insert(in.end(), r.v.begin(), r.v.end());
+    const uint32_t n = uint32_t(cases.size());
+    vk::Buffer ib = gpu_array(in), out = gpu_output<glm::vec4>(6 * size_t(n));
+    ASSERT_TRUE(run_shader("test_coverage.comp", {n, 4u}, ib, out));
+    const std::vector<glm::vec4> raw = read_back<glm::vec4>(out, 6 * size_t(n));
+    Mismatches bad("sample mask");
+    uint64_t compared = 0, covered = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        const std::array<Polygon, 3> polys = cases[i].polygons();  // quad, tip, root
+        const glm::dvec2 pixel = cases[i].pixel();
+        const char* names[3] = {"quad", "tip cap", "root cap"};
+        const int slot[3] = {0, 2, 1};  // results: quad, root cap, tip cap
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec4 g = raw[6 * i + uint32_t(slot[k])];
+            uint64_t got = 0;
+            for (int h = 0; h < 4; ++h) got |= uint64_t(uint32_t(g[h])) << (16 * h);
+            uint64_t want, unsure;
+            sample_mask_reference(polys[size_t(k)], pixel, want, unsure);
+            compared += 64 - uint64_t(std::popcount(unsure));
+            covered += uint64_t(std::popcount(want));
+            if ((got & ~unsure) != want)
+                bad.add() << "case " << i << " " << names[k] << ": got " << std::hex << got << ", want " << want
+                          << " (unsure " << unsure << ")" << std::dec;
+        }
+    }
+    EXPECT_EQ(bad.count(), 0u) << bad.report();
+    EXPECT_GT(covered, compared / 20) << "the cases must cover samples, not only miss them";
+}
+
 // The signed integral of clamp(x, 0, 1) dy over the part of the edge a -> b with 0 <= y <= 1, exactly (in
 // double): clamp(x(y), 0, 1) is linear between the y where x crosses 0 and 1, so the trapezoid rule is exact
 // on each piece.
