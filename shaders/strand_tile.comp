@@ -5,7 +5,7 @@
 //  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each walks its own footprint's
 //     pixels of the tile): exact coverage A (coverage.glsl), the depth test against the hairless
 //     surface, the 8 x 8 sample mask (coverage_mask.glsl), the interpolated intensity; stored in
-//     workgroup memory. Each entry reserves its footprint's bounding box in the tile (a batch ends
+//     workgroup memory. Each entry reserves its candidate pixels in the tile (a batch ends
 //     early where FF_TILE_FRAGMENTS would overflow: the rest is the next batch's), stores its fragments
 //     in pixel order and marks, per pixel, that it left one there;
 //  2. visibility (one invocation per pixel): the pixel's own fragments in entry order,
@@ -73,22 +73,21 @@ shared uint sh_done[2];                      // bit p: nothing behind what pixel
 shared uint sh_behind[2];                    // bit p: a later entry reaches pixel p after it was done
 
 
-// The pixels of the tile that a footprint may touch: within its bounds, and with the pixel's centre
-// within reach + 0.75 (over half a pixel's diagonal) of the centre line.
-bool may_touch(SegmentRaster r, vec2 c) {
-    vec2 rel = c - r.s0.xy;
-    float reach = r.reach + 0.75;
-    float along = dot(rel, r.a);
-    return abs(dot(rel, vec2(-r.a.y, r.a.x))) <= reach && along >= -reach && along <= r.slen + reach;
-}
 
-// The pixels of the tile (bit y * 8 + x) within [lo, hi] that may_touch accepts, row by row: in each row the
-// centres within reach of the centre line form an interval of x (the intersection of two slabs). Conservative
-// by a thousandth of a pixel, which keeps no pixel out that may_touch lets in (the footprint is within 0.71 px
-// of every centre it touches; may_touch adds 0.75).
+// Bounds (lo, hi) of a cap's five points, and whether such bounds meet pixel square [p, p + 1].
+vec4 cap_bounds(vec2 a, vec2 b, vec2 c, vec2 d, vec2 e) {
+    return vec4(min(min(min(a, b), min(c, d)), e), max(max(max(a, b), max(c, d)), e));
+}
+bool box_meets_pixel(vec4 box, vec2 p) { return all(lessThanEqual(box.xy, p + 1.0)) && all(greaterThanEqual(box.zw, p)); }
+
+// The pixels of the tile (bit y * 8 + x) within [lo, hi] whose squares may meet the footprint, row by row: the
+// footprint lies within r.reach of the centre line segment, so a square meets it only if its centre is within
+// reach plus the square's own half extent, across and along; in each row such centres form an interval of x
+// (two slabs). Conservative by a thousandth of a pixel.
 uvec2 touch_mask(SegmentRaster r, ivec2 origin, ivec2 lo, ivec2 hi) {
     const float BIG = 1e9;
-    float reach = r.reach + 0.751;
+    // A pixel square reaches (|a.x| + |a.y|) / 2 from its centre across and along the segment.
+    float reach = r.reach + 0.5 * (abs(r.a.x) + abs(r.a.y)) + 1e-3;
     vec2 o = vec2(origin) + 0.5 - r.s0.xy;  // pixel (0, 0)'s centre relative to s0
     uvec2 m = uvec2(0u);
     for (int y = 0; y < FF_STRAND_TILE; ++y) {
@@ -196,19 +195,25 @@ void main() {
         uvec2 done_bits = uvec2(sh_done[0], sh_done[1]);
         // (The footprint is built again after the barriers below rather than kept live across them.)
         bool have;
-        ivec2 lo = ivec2(0), hi = ivec2(-1);
-        uint touch = 0u;
+        // The pixels to visit, as a mask (touch_mask, less those already done), so that the costly body below
+        // runs once per candidate: lanes of a SIMD chunk share its iterations, and the body costs the same for
+        // one active lane as for eight.
+        uvec2 cand = uvec2(0u);
+        uvec2 behind = uvec2(0u);  // done pixels that this entry reaches
         {
             SegmentRaster r;
             have = e < FF_TILE_BATCH && b + e < n && segment_raster(entries[start + b + e].y, r);
             if (have) {
-            vec2 flo, fhi;
-            footprint_bounds(r.f, flo, fhi);
-            lo = max(floor_int(flo) - origin, ivec2(0));
-            hi = min(floor_int(fhi) - origin, ivec2(FF_STRAND_TILE - 1));
-            touch = uint(max(hi.x - lo.x + 1, 0) * max(hi.y - lo.y + 1, 0));
+                vec2 flo, fhi;
+                footprint_bounds(r.f, flo, fhi);
+                ivec2 lo = max(floor_int(flo) - origin, ivec2(0));
+                ivec2 hi = min(floor_int(fhi) - origin, ivec2(FF_STRAND_TILE - 1));
+                cand = touch_mask(r, origin, lo, hi);
+                behind = cand & done_bits;
+                cand &= ~done_bits;
             }
         }
+        uint touch = uint(bitCount(cand.x) + bitCount(cand.y));
         // Exclusive prefix of the counts over the batch (subgroups in order): where each entry's
         // fragments go. The batch ends before the first entry that would overflow the fragment store
         // (the rest is the next batch's; entry 0 always fits: FF_TILE_FRAGMENTS >= GROUP).
@@ -222,26 +227,24 @@ void main() {
         barrier();
         uint m = sh_stop;
         uvec2 left = uvec2(0u);    // pixels where this entry left a fragment
-        uvec2 behind = uvec2(0u);  // done pixels that this entry reaches
         uint k = 0u;
         if (have && e < m) {
             SegmentRaster r;
             segment_raster(entries[start + b + e].y, r);
-            const Footprint f = r.f;
+            // The caps' bounds: a cap is evaluated only at the pixels it may reach (one or two at a strand's end).
+            vec4 cap0_box = cap_bounds(r.f.q3, r.f.c00, r.f.c01, r.f.c02, r.f.q0);
+            vec4 cap1_box = cap_bounds(r.f.q1, r.f.c10, r.f.c11, r.f.c12, r.f.q2);
             vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
             float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
-            // The pixels to visit, as a mask: the cheap test over the bounding box first, so that the costly
-            // body below runs once per candidate (lanes of a SIMD chunk share its iterations: the body
-            // costs the same for one active lane as for eight).
-            uvec2 cand = touch_mask(r, origin, lo, hi);
-            behind = cand & done_bits;
-            cand &= ~done_bits;
             while (cand != uvec2(0u)) {
                 {
                     uint p = cand.x != 0u ? uint(findLSB(cand.x)) : 32u + uint(findLSB(cand.y));
                     if (cand.x != 0u) cand.x &= cand.x - 1u; else cand.y &= cand.y - 1u;
                     int x = int(p & 7u), y = int(p >> 3u);
                     vec2 pxl = vec2(origin + ivec2(x, y));
+                    Footprint f = r.f;
+                    f.cap0 = f.cap0 && box_meets_pixel(cap0_box, pxl);
+                    f.cap1 = f.cap1 && box_meets_pixel(cap1_box, pxl);
                     float A;
                     if (pc.method == FF_HAIR_ZBUFFER) {
                         // Aliased z-buffer hair: covered, fully and opaquely, when the pixel's centre is
@@ -291,6 +294,7 @@ void main() {
             sh_first[e] = first;
             sh_pixels[e] = left;
         }
+        if (e >= m) behind = uvec2(0u);  // (the next batch takes this entry)
         if (behind.x != 0u) atomicOr(sh_behind[0], behind.x);
         if (behind.y != 0u) atomicOr(sh_behind[1], behind.y);
         barrier();
