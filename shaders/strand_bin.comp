@@ -20,6 +20,7 @@ layout(set = 0, binding = FF_B_BINNING_SEGMENTS, std430) readonly buffer Segment
 layout(set = 0, binding = FF_B_BINNING_CURSOR, std430) buffer Cursor { uint cursor[]; };  // counts (COUNT) or next slots (WRITE)
 layout(set = 0, binding = FF_B_BINNING_ENTRIES, std430) writeonly buffer Entries { uvec2 entries[]; };
 layout(set = 0, binding = FF_B_BINNING_STATS, std430) buffer Stats { uint stats[]; };
+layout(set = 0, binding = FF_B_BINNING_TILE_SETS, std430) buffer TileSets { uint tile_sets[]; };  // FF_TILE_SET_*
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 #include "strand_geometry.glsl"
@@ -32,44 +33,90 @@ float segment_distance(vec2 p, vec2 a, vec2 d, float len) {
     return length(rel - t * d);
 }
 
+// The write walk's entry for segment s in tile (tx, ty): its depth key at the tile's next slot. e0 = P0 - eye,
+// dP = P1 - P0; s0 the screen end, a / slen the unit screen direction and length (as segment_raster builds them).
+void write_entry(uint s, int tx, int ty, vec3 e0, vec3 dP, vec3 s0, vec3 s1, vec2 a, float slen, inout uint dropped) {
+    const float T = float(FF_STRAND_TILE);
+    vec2 centre = (vec2(tx, ty) + 0.5) * T;
+    // View depth, not distance: two points on one pixel's ray order alike by either, but over a tile the
+    // distance varies with the position across the image (by 1.6% of the lateral offset per pixel at 1000
+    // units), the view depth only with the strand's own slope. (segment_param's perspective-correct parameter.)
+    float along = dot(centre - s0.xy, a);
+    float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
+    float tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
+    float key = dot(e0 + tt * dP, frame.camera.forward.xyz);
+    uint tile = uint(ty) * pc.tiles_x + uint(tx);
+    uint k = pc.method == FF_HAIR_UNSORTED ? pc.segment_count - s : floatBitsToUint(key);
+    uint slot = atomicAdd(cursor[tile], 1u) - pc.base;
+    if (slot < pc.capacity)
+        entries[slot] = uvec2(k, s);
+    else
+        dropped++;
+}
+
+// Both walks: the tiles whose centre is within the footprint's reach plus half a tile's diagonal of the
+// centre line. The count walk counts them and leaves the set in tile_sets[s]; the write walk writes them
+// (for the band's rows), from that set where it holds them without building the footprint again.
 void bin_segment(uint s, inout uint dropped) {
     GpuCamera cam = frame.camera;
+    if (pc.mode == FF_BIN_WRITE) {
+        uint set = tile_sets[s];
+        if (set == FF_TILE_SET_NONE) return;
+        if ((set & FF_TILE_SET_BIT) != 0u) {
+            // The ends as segment_raster projects them.
+            uint ip, i0, i1, in_;
+            draw_points(segments[s], ip, i0, i1, in_);
+            vec3 P0 = points[i0].xyz, P1 = points[i1].xyz;
+            vec3 s0 = camera_project(cam, P0), s1 = camera_project(cam, P1);
+            vec2 a = screen_dir(s0.xy, s1.xy, vec2(1.0, 0.0));
+            float slen = length(s1.xy - s0.xy);
+            int tx0 = int((set >> 9u) & 0x7ffu), ty0 = int((set >> 20u) & 0x7ffu);
+            for (uint bits = set & 0x1ffu; bits != 0u; bits &= bits - 1u) {
+                uint bi = uint(findLSB(bits));
+                int ty = ty0 + int(bi / 3u), tx = tx0 + int(bi % 3u);
+                if (ty < int(pc.row0) || ty >= int(pc.row1)) continue;
+                write_entry(s, tx, ty, P0 - cam.eye.xyz, P1 - P0, s0, s1, a, slen, dropped);
+            }
+            return;
+        }
+    }
     SegmentRaster r;
-    if (!segment_raster(s, r)) return;
+    if (!segment_raster(s, r)) {
+        if (pc.mode == FF_BIN_COUNT) tile_sets[s] = FF_TILE_SET_NONE;
+        return;
+    }
     vec2 lo, hi;
     footprint_bounds(r.f, lo, hi);
     const float T = float(FF_STRAND_TILE);
     ivec2 tlo = floor_int(lo / T), thi = floor_int(hi / T);
     int tx0 = max(tlo.x, 0), tx1 = min(thi.x, int(pc.tiles_x) - 1);
     int ty0 = max(tlo.y, 0), ty1 = min(thi.y, int(pc.tiles_y) - 1);
+    const bool compact = tx1 - tx0 < 3 && ty1 - ty0 < 3 && tx0 < 2048 && ty0 < 2048;  // (11 bits each)
     if (pc.mode == FF_BIN_WRITE) {
         ty0 = max(ty0, int(pc.row0));
         ty1 = min(ty1, int(pc.row1) - 1);
     }
-    if (tx0 > tx1 || ty0 > ty1) return;
-    float reach = r.reach + 0.70711 * T;
-    vec3 e0 = r.P0.xyz - cam.eye.xyz, dP = r.P1.xyz - r.P0.xyz;
-    for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) {
-            vec2 centre = (vec2(tx, ty) + 0.5) * T;
-            if (segment_distance(centre, r.s0.xy, r.a, r.slen) > reach) continue;
-            uint tile = uint(ty) * pc.tiles_x + uint(tx);
-            if (pc.mode == FF_BIN_COUNT) {
-                atomicAdd(cursor[tile], 1u);
-                continue;
+    uint set = 0u;
+    if (tx0 <= tx1 && ty0 <= ty1) {
+        float reach = r.reach + 0.70711 * T;
+        vec3 e0 = r.P0.xyz - cam.eye.xyz, dP = r.P1.xyz - r.P0.xyz;
+        for (int ty = ty0; ty <= ty1; ++ty) {
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                vec2 centre = (vec2(tx, ty) + 0.5) * T;
+                if (segment_distance(centre, r.s0.xy, r.a, r.slen) > reach) continue;
+                if (pc.mode == FF_BIN_COUNT) {
+                    atomicAdd(cursor[uint(ty) * pc.tiles_x + uint(tx)], 1u);
+                    set |= 1u << uint(3 * (ty - ty0) + (tx - tx0));  // (meaningful when compact)
+                    continue;
+                }
+                write_entry(s, tx, ty, e0, dP, r.s0, r.s1, r.a, r.slen, dropped);
             }
-            // View depth, not distance: two points on one pixel's ray order alike by either, but over
-            // a tile the distance varies with the position across the image (by 1.6% of the lateral
-            // offset per pixel at 1000 units), the view depth only with the strand's own slope.
-            float key = dot(e0 + segment_param(r, centre) * dP, cam.forward.xyz);
-            uint k = pc.method == FF_HAIR_UNSORTED ? pc.segment_count - s : floatBitsToUint(key);
-            uint slot = atomicAdd(cursor[tile], 1u) - pc.base;
-            if (slot < pc.capacity)
-                entries[slot] = uvec2(k, s);
-            else
-                dropped++;
         }
     }
+    if (pc.mode == FF_BIN_COUNT)
+        tile_sets[s] = set == 0u ? FF_TILE_SET_NONE
+                       : compact ? FF_TILE_SET_BIT | (uint(ty0) << 20u) | (uint(tx0) << 9u) | set
+                                 : FF_TILE_SET_WALK;
 }
 
 void main() {

@@ -70,7 +70,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h, lists));
     r->strands_ = std::move(strands);
     if (!lists) {
-        FF_TRY(tiles, TilePass::create(ctx, w, h, settings.fragment_budget));
+        const uint32_t slots = std::max(r->gpu_->full.capacity_segments, r->gpu_->segment_count);
+        FF_TRY(tiles, TilePass::create(ctx, w, h, settings.fragment_budget, slots));
         r->tiles_ = std::move(tiles);
     }
     if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());

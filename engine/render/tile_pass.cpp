@@ -13,10 +13,12 @@ void TilePass::bind_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuS
     using vk::at;
     bin_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_BINNING_POINTS, &scene.points),
                     at(FF_B_BINNING_SEGMENTS, &list.segments), at(FF_B_BINNING_CURSOR, &cursor_or_counts),
-                    at(FF_B_BINNING_ENTRIES, &entries), at(FF_B_BINNING_STATS, &stats)});
+                    at(FF_B_BINNING_ENTRIES, &entries), at(FF_B_BINNING_STATS, &stats),
+                    at(FF_B_BINNING_TILE_SETS, &tile_sets)});
 }
 
-Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes) {
+Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
+                                  uint32_t segments) {
     TilePass p;
     p.width = width;
     p.height = height;
@@ -33,6 +35,13 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     FF_TRY(r, vk::Buffer::create(ctx, uint64_t(p.tiles_y) * 4, 0, vk::Memory::host, "tile row totals"));
     FF_TRY(e, vk::Buffer::create(ctx, 4096 * sizeof(glm::uvec2), 0, vk::Memory::gpu, "tile entries"));
     FF_TRY(s, vk::Buffer::create(ctx, FF_STAT_COUNT * 4, 0, vk::Memory::host, "tile statistics"));
+    const uint64_t set_bytes = std::max<uint64_t>(segments, 1) * 4;
+    if (set_bytes > range)
+        return fail("tiled visibility: " + std::to_string(segments) + " draw-list segments need " +
+                    std::to_string(set_bytes >> 20) + " MiB of tile sets, over the device's storage-buffer limit of " +
+                    std::to_string(range >> 20) + " MiB");
+    FF_TRY(sets, vk::Buffer::create(ctx, set_bytes, 0, vk::Memory::gpu, "segment tile sets"));
+    p.tile_sets = std::move(sets);
     // One list slot per tile: a tile is listed at most once per band.
     FF_TRY(redo, vk::Buffer::create(ctx, (FF_REDO_LIST + tiles) * 4, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::Memory::gpu,
                                     "tiles to redo"));
@@ -57,7 +66,8 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
 }
 
 uint64_t TilePass::bytes() const {
-    return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size + redo.size;
+    return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size + redo.size +
+           tile_sets.size;
 }
 
 gpu::GpuTilePush TilePass::push_for(const DrawList* list, uint32_t method) const {

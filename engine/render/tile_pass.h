@@ -1,7 +1,8 @@
 // Tiled strand visibility (README "Strand visibility"): the screen in FF_STRAND_TILE-pixel tiles,
 // segments binned into the tiles they reach, each tile resolved front to back in workgroup memory
 // with sub-pixel coverage masks (the A-buffer) or independent coverage (Eq. 13.5).
-//   count:  strand_bin.comp (FF_BIN_COUNT) -> per-tile counts; strand_scan.comp -> offsets, row totals
+//   count:  strand_bin.comp (FF_BIN_COUNT) -> per-tile counts, per-segment tile sets; strand_scan.comp -> offsets,
+//           row totals
 //   plan:   (host) the tile rows cut into bands whose entries fit the entry buffer
 //   bands:  strand_bin.comp (FF_BIN_WRITE) for the band's rows -> strand_sort.comp (each tile's entries
 //           front to back) -> strand_tile.comp for the band's tiles
@@ -23,7 +24,9 @@ struct TileBand {
 
 class TilePass {
 public:
-    static Result<TilePass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes);
+    // segments: the most draw-list slots a frame binds (each leaves its tiles to the write walk in tile_sets).
+    static Result<TilePass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
+                                   uint32_t segments);
 
     // Clears the counters and counts every tile's entries (list nullptr: no hair, every tile empty).
     void record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
@@ -50,6 +53,7 @@ public:
     uint32_t width = 0, height = 0, tiles_x = 0, tiles_y = 0;
     uint64_t budget_entries = 0;  // the most entries the budget allows
     vk::Buffer counts, offsets, cursor, row_ends, entries, stats;
+    vk::Buffer tile_sets;  // per draw-list slot, the count walk's tiles (ff_shared.h FF_TILE_SET_*)
     vk::Buffer redo;  // the tiles to resolve again (ff_shared.h FF_TILES_*): dispatch arguments, then the list
 
 private:

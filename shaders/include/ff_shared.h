@@ -197,6 +197,12 @@ FF_STRUCT(GpuFragment) {
 // strand_bin.comp's two walks.
 #define FF_BIN_COUNT 0u
 #define FF_BIN_WRITE 1u
+// The count walk leaves each draw-list slot's tiles for the write walk in one word: FF_TILE_SET_NONE (no tiles),
+// FF_TILE_SET_WALK (more than 3 x 3 tiles: the write walk builds the footprint again), or FF_TILE_SET_BIT | the
+// first tile (x in bits 9-19, y in bits 20-30) | a 3 x 3 mask of the tiles from there (bit 3 dy + dx).
+#define FF_TILE_SET_NONE 0u
+#define FF_TILE_SET_WALK 1u
+#define FF_TILE_SET_BIT 0x80000000u
 // strand_sort.comp and strand_tile.comp run twice per band (GpuTilePush.mode). First every tile: the sort puts
 // only the front `prefix` entries in order (the rest stays a heap), and a tile that uses them all before it is
 // done stops without writing and is listed in the redo buffer. Then the listed tiles only: the sort finishes
@@ -381,7 +387,8 @@ FF_PUSH(GpuStrandPush) {
 #define FF_B_BINNING_CURSOR 3
 #define FF_B_BINNING_ENTRIES 4
 #define FF_B_BINNING_STATS 5
-#define FF_BINDINGS_BINNING 6
+#define FF_B_BINNING_TILE_SETS 6
+#define FF_BINDINGS_BINNING 7
 // strand_scan.comp (no frame constants)
 #define FF_B_SCAN_COUNTS 0
 #define FF_B_SCAN_OFFSETS 1

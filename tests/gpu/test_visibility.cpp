@@ -187,6 +187,13 @@ GeoBuilder tiling_scene() {
     add(at(-2.0f, 16.0f), at(34.0f, 16.0f), 0.4f);   // along another
     add(at(0.0f, 0.0f), at(32.0f, 32.0f), 0.9f);     // through tile corners
     add(at(32.0f, 0.0f), at(0.0f, 32.0f), 0.25f);
+    // One segment across more than three tiles: binned by the footprint walk, not from its compact tile set
+    // (strand_bin.comp); the others span at most 3 x 3 tiles.
+    {
+        const glm::vec2 a = at(-2.0f, 29.0f), c = at(34.0f, 26.0f);
+        b.strand(test::line({a.x, a.y, z}, {c.x, c.y, z}, 1), 0.6f, glm::vec3(1.0f), 0.2f, b.material(glm::vec3(0.9f, 0.4f, 0.1f)));
+        z += 0.05f;
+    }
     for (int i = 0; i < 300; ++i) {  // piled into the tile (2, 1)
         glm::vec2 c = at(16.0f + 8.0f * u(rng), 8.0f + 8.0f * u(rng));
         float a = 6.2831853f * u(rng);
