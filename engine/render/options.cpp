@@ -135,7 +135,8 @@ std::vector<SettingOption> make_table() {
     std::vector<SettingOption> t;
     t.push_back(choice_option("--surfaces", "MODE", &RenderSettings::surfaces,
                               {{"rayquery", SurfacePath::rayquery}, {"bvh", SurfacePath::bvh}, {"auto", SurfacePath::automatic}},
-                              "rayquery | bvh | auto (default auto: ray queries when the device has them)"));
+                              "rayquery | bvh | auto (default auto: ray queries on a GPU that has them, else the BVH;\n"
+                              "on a CPU device such as lavapipe the BVH is faster)"));
     t.push_back(uint_option("--shadow-res", "N", &RenderSettings::shadow_res, 16, 16384,
                             "shadow-buffer resolution (default 2048; at most the device's largest image)"));
     t.push_back(uint_option("--pcf", "K", &RenderSettings::pcf, 1, 15,

@@ -10,8 +10,11 @@
 namespace ff {
 
 bool Renderer::use_ray_query(const vk::Context& ctx, const RenderSettings& settings) {
-    // validate() has refused rayquery on a device without it.
-    return settings.surfaces != SurfacePath::bvh && ctx.has_ray_query;
+    // validate() has refused rayquery on a device without it. auto takes ray queries on a GPU that has them;
+    // on a CPU device (lavapipe) the compute-shader BVH traversal measured 1.6-2x faster (README "Surfaces").
+    if (settings.surfaces == SurfacePath::automatic)
+        return ctx.has_ray_query && ctx.properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU;
+    return settings.surfaces == SurfacePath::rayquery && ctx.has_ray_query;
 }
 
 static_assert(FF_MAX_LIGHTS == max_lights, "the scene parser's light limit is the frame constants' light array");

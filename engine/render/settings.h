@@ -32,7 +32,7 @@ enum class Visibility { mask, independent, lists };
 struct RenderSettings {
     Method method = Method::blend;
     uint32_t raytrace_spp = 16;      // reference: samples per pixel, a square (1, 4, 16, ..., 1024)
-    SurfacePath surfaces = SurfacePath::automatic;  // automatic prefers ray queries
+    SurfacePath surfaces = SurfacePath::automatic;  // automatic: ray queries on a GPU that has them, else the BVH
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
