@@ -2,8 +2,8 @@
 // Tile resolve (tiled visibility, README "Strand visibility"): one workgroup of FF_STRAND_TILE^2
 // invocations per tile. The tile's entries (strand_bin.comp), sorted front to back by their key
 // (strand_sort.comp), are taken in that order in batches of up to FF_TILE_BATCH, each in two steps:
-//  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each walks its own footprint's
-//     pixels of the tile): exact coverage A (coverage.glsl), the depth test against the hairless
+//  1. fragments (one invocation per entry, as SIMD lanes like a CPU's: each visits its own footprint's
+//     candidate pixels of the tile, a mask built first): exact coverage A (coverage.glsl), the depth test against the hairless
 //     surface, the 8 x 8 sample mask (coverage_mask.glsl), the interpolated intensity; stored in
 //     workgroup memory. Each entry reserves its candidate pixels in the tile (a batch ends
 //     early where FF_TILE_FRAGMENTS would overflow: the rest is the next batch's), stores its fragments
@@ -71,7 +71,6 @@ shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, t
 shared uint sh_stop;                         // the batch's length
 shared uint sh_done[2];                      // bit p: nothing behind what pixel p has matters any more
 shared uint sh_behind[2];                    // bit p: a later entry reaches pixel p after it was done
-
 
 
 // Bounds (lo, hi) of a cap's five points, and whether such bounds meet pixel square [p, p + 1].

@@ -493,7 +493,10 @@ TEST_P(ShadowMeshOnMesh, SphereShadowOnPlane) {
     FrameStats st;
     FrameImage img = render(s, b.g, rs, &st);
     ASSERT_FALSE(img.rgba.empty());
-    EXPECT_EQ(st.surface_path, GetParam() == SurfacePath::bvh ? "bvh" : "rayquery");
+    // auto: ray queries on a GPU that has them; the BVH elsewhere, lavapipe included (README "Surfaces").
+    const bool auto_rq = context().has_ray_query && context().properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU;
+    const bool rq = GetParam() == SurfacePath::rayquery || (GetParam() == SurfacePath::automatic && auto_rq);
+    EXPECT_EQ(st.surface_path, rq ? "rayquery" : "bvh");
 
     const glm::vec3 to_light = -s.lights[0].direction;
     const float margin = 2.5f;
@@ -529,8 +532,11 @@ TEST_P(ShadowMeshOnMesh, SphereShadowOnPlane) {
     if (HasFailure()) std::printf("images in %s\n", dump_images("ShadowMeshOnMesh", img).c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(ShadowMeshOnMesh, ShadowMeshOnMesh, ::testing::Values(SurfacePath::bvh, SurfacePath::rayquery),
-                         [](const auto& info) { return info.param == SurfacePath::bvh ? "bvh" : "rayquery"; });
+INSTANTIATE_TEST_SUITE_P(ShadowMeshOnMesh, ShadowMeshOnMesh,
+                         ::testing::Values(SurfacePath::bvh, SurfacePath::rayquery, SurfacePath::automatic),
+                         [](const auto& info) {
+                             return info.param == SurfacePath::bvh ? "bvh" : info.param == SurfacePath::rayquery ? "rayquery" : "auto";
+                         });
 
 // ---------------------------------------------------------------------------------------------------------------
 // Surface paths, overflow, compositing
