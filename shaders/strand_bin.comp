@@ -40,11 +40,8 @@ void write_entry(uint s, int tx, int ty, vec3 e0, vec3 dP, vec3 s0, vec3 s1, vec
     vec2 centre = (vec2(tx, ty) + 0.5) * T;
     // View depth, not distance: two points on one pixel's ray order alike by either, but over a tile the
     // distance varies with the position across the image (by 1.6% of the lateral offset per pixel at 1000
-    // units), the view depth only with the strand's own slope. (segment_param's perspective-correct parameter.)
-    float along = dot(centre - s0.xy, a);
-    float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
-    float tt = sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
-    float key = dot(e0 + tt * dP, frame.camera.forward.xyz);
+    // units), the view depth only with the strand's own slope.
+    float key = dot(e0 + screen_param(s0, s1, a, slen, centre) * dP, frame.camera.forward.xyz);
     uint tile = uint(ty) * pc.tiles_x + uint(tx);
     uint k = pc.method == FF_HAIR_UNSORTED ? pc.segment_count - s : floatBitsToUint(key);
     uint slot = atomicAdd(cursor[tile], 1u) - pc.base;

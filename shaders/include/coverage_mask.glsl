@@ -58,10 +58,8 @@ float polygon_orientation(vec2 a, vec2 b, vec2 c, vec2 d) {
     return ac.x * bd.y - ac.y * bd.x >= 0.0 ? 1.0 : -1.0;  // twice the signed area of a quadrilateral
 }
 
-// Mask of the convex quadrilateral q0 q1 q2 q3 (relative to the pixel's lower corner).
-uvec2 quad_mask(vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
-    float o = polygon_orientation(q0, q1, q2, q3);
-    EdgeRows e0 = edge_rows(q0, q1, o), e1 = edge_rows(q1, q2, o), e2 = edge_rows(q2, q3, o), e3 = edge_rows(q3, q0, o);
+// The rows of samples inside edges e0 .. e3 (and e4 when `five`: callers pass a constant, so the test folds).
+uvec2 rows_mask(EdgeRows e0, EdgeRows e1, EdgeRows e2, EdgeRows e3, EdgeRows e4, bool five) {
     uvec2 m = uvec2(0u);
     for (uint j = 0u; j < 8u; ++j) {
         float fj = float(j), xl = -1e30, xr = 1e30;
@@ -69,29 +67,25 @@ uvec2 quad_mask(vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
         edge_row(e1, fj, xl, xr);
         edge_row(e2, fj, xl, xr);
         edge_row(e3, fj, xl, xr);
+        if (five) edge_row(e4, fj, xl, xr);
         uint bits = span_bits8(xl, xr) << (8u * (j & 3u));
         if (j < 4u) m.x |= bits; else m.y |= bits;
     }
     return m;
 }
 
+// Mask of the convex quadrilateral q0 q1 q2 q3 (relative to the pixel's lower corner).
+uvec2 quad_mask(vec2 q0, vec2 q1, vec2 q2, vec2 q3) {
+    float o = polygon_orientation(q0, q1, q2, q3);
+    EdgeRows e0 = edge_rows(q0, q1, o);
+    return rows_mask(e0, edge_rows(q1, q2, o), edge_rows(q2, q3, o), edge_rows(q3, q0, o), e0, false);
+}
+
 // Mask of the convex pentagon p0 .. p4 (a round end's cap, coverage.glsl).
 uvec2 pentagon_mask(vec2 p0, vec2 p1, vec2 p2, vec2 p3, vec2 p4) {
     float o = polygon_orientation(p0, p1, p3, p4);
-    EdgeRows e0 = edge_rows(p0, p1, o), e1 = edge_rows(p1, p2, o), e2 = edge_rows(p2, p3, o), e3 = edge_rows(p3, p4, o),
-             e4 = edge_rows(p4, p0, o);
-    uvec2 m = uvec2(0u);
-    for (uint j = 0u; j < 8u; ++j) {
-        float fj = float(j), xl = -1e30, xr = 1e30;
-        edge_row(e0, fj, xl, xr);
-        edge_row(e1, fj, xl, xr);
-        edge_row(e2, fj, xl, xr);
-        edge_row(e3, fj, xl, xr);
-        edge_row(e4, fj, xl, xr);
-        uint bits = span_bits8(xl, xr) << (8u * (j & 3u));
-        if (j < 4u) m.x |= bits; else m.y |= bits;
-    }
-    return m;
+    return rows_mask(edge_rows(p0, p1, o), edge_rows(p1, p2, o), edge_rows(p2, p3, o), edge_rows(p3, p4, o),
+                     edge_rows(p4, p0, o), true);
 }
 
 // The one sample nearest point p of the pixel (p relative to its lower corner, clamped into it): the

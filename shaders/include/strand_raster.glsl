@@ -91,11 +91,13 @@ bool segment_raster(uint s, out SegmentRaster r) {
     return true;
 }
 
-// Perspective-correct segment parameter of screen point c (its projection onto the segment's image).
-float segment_param(SegmentRaster r, vec2 c) {
-    float along = dot(c - r.s0.xy, r.a);
-    float sc = r.slen > 1e-6 ? clamp(along / r.slen, 0.0, 1.0) : 0.5;
-    return sc * r.s0.z / ((1.0 - sc) * r.s1.z + sc * r.s0.z);
+// Perspective-correct parameter of screen point c (its projection onto the image of the segment with screen
+// ends s0, s1 (z: view depth), unit screen direction a and screen length slen).
+float screen_param(vec3 s0, vec3 s1, vec2 a, float slen, vec2 c) {
+    float along = dot(c - s0.xy, a);
+    float sc = slen > 1e-6 ? clamp(along / slen, 0.0, 1.0) : 0.5;
+    return sc * s0.z / ((1.0 - sc) * s1.z + sc * s0.z);
 }
+float segment_param(SegmentRaster r, vec2 c) { return screen_param(r.s0, r.s1, r.a, r.slen, c); }
 
 #endif

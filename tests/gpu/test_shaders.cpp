@@ -1017,6 +1017,19 @@ void expect_matches_reference(const char* what, const std::vector<FootprintRecor
     EXPECT_EQ(bad.count(), 0u) << bad.report();
 }
 
+// Cap `cap` (0: root, 1: tip) of a footprint record: the half-polygon arc (at 45, 90 and 135 degrees) bulging
+// out of the quad edge from -> to, away from `centre`, by a random 0.1-1 of the edge's half length.
+void set_cap_arc(FootprintRecord& r, Rng& rng, int cap, glm::vec2 from, glm::vec2 to, glm::vec2 centre) {
+    const glm::vec2 mid = 0.5f * (from + to), half = 0.5f * (to - from);
+    glm::vec2 out(-half.y, half.x);
+    if (glm::dot(out, mid - centre) < 0.0f) out = -out;
+    out *= rng.uniform(0.1f, 1.0f);
+    for (int j = 0; j < 3; ++j) {
+        const float a = float(kPi) * 0.25f * float(j + 1);
+        r.set(4 + 3 * cap + j, mid - half * std::cos(a) + out * std::sin(a));
+    }
+}
+
 // A convex quad around `centre` (counter-clockwise, or clockwise if `cw`), with half-elliptic 5-gon caps
 // bulging out of edges q1 q2 and q3 q0 when asked for.
 FootprintRecord random_footprint(Rng& rng, glm::vec2 centre, bool cw, bool cap0, bool cap1) {
@@ -1031,18 +1044,8 @@ FootprintRecord random_footprint(Rng& rng, glm::vec2 centre, bool cw, bool cap0,
     }
     if (cw) std::reverse(q.begin(), q.end());
     for (int i = 0; i < 4; ++i) r.set(i, q[size_t(i)]);
-    auto arc = [&](int cap, glm::vec2 from, glm::vec2 to) {
-        const glm::vec2 mid = 0.5f * (from + to), half = 0.5f * (to - from);
-        glm::vec2 out(-half.y, half.x);
-        if (glm::dot(out, mid - centre) < 0.0f) out = -out;
-        out *= rng.uniform(0.1f, 1.0f);
-        for (int j = 0; j < 3; ++j) {
-            const float a = float(kPi) * 0.25f * float(j + 1);
-            r.set(4 + 3 * cap + j, mid - half * std::cos(a) + out * std::sin(a));
-        }
-    };
-    if (cap0) arc(0, q[3], q[0]);
-    if (cap1) arc(1, q[1], q[2]);
+    if (cap0) set_cap_arc(r, rng, 0, q[3], q[0], centre);
+    if (cap1) set_cap_arc(r, rng, 1, q[1], q[2], centre);
     r.v[5].x = cap0 ? 1.0f : 0.0f;
     r.v[5].y = cap1 ? 1.0f : 0.0f;
     return r;
@@ -1202,19 +1205,9 @@ TEST_F(ShaderCoverage, SampleMasks) {
         FootprintRecord r;
         for (int k = 0; k < 4; ++k) r.set(k, q[size_t(k)]);
         // Caps: half-polygons bulging out of edges q3 q0 (root) and q1 q2 (tip), as coverage.glsl builds them.
-        auto arc = [&](int cap, glm::vec2 from, glm::vec2 to) {
-            const glm::vec2 mid = 0.5f * (from + to), half = 0.5f * (to - from);
-            const glm::vec2 centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
-            glm::vec2 out(-half.y, half.x);
-            if (glm::dot(out, mid - centre) < 0.0f) out = -out;
-            out *= rng.uniform(0.1f, 1.0f);
-            for (int j = 0; j < 3; ++j) {
-                const float a = float(kPi) * 0.25f * float(j + 1);
-                r.set(4 + 3 * cap + j, mid - half * std::cos(a) + out * std::sin(a));
-            }
-        };
-        arc(0, q[3], q[0]);
-        arc(1, q[1], q[2]);
+        const glm::vec2 centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
+        set_cap_arc(r, rng, 0, q[3], q[0], centre);
+        set_cap_arc(r, rng, 1, q[1], q[2], centre);
         r.v[5] = glm::vec4(1.0f, 1.0f, pixel.x, pixel.y);
         cases.push_back(r);
     }
