@@ -55,6 +55,12 @@ const std::vector<AppOption>& app_options() {
         {{"--stats", "FILE", "write per-pass milliseconds and counts as JSON",
           [](const char* v, CommandLine& c) { return file_name(v, c.stats_path); }},
          true, false, false},
+        {{"--no-refine", "", "after the full-quality frame, do not render a refining one (surfaces supersampled)",
+          [](const char*, CommandLine& c) -> R {
+              c.refine = false;
+              return std::nullopt;
+          }},
+         false, true, false},
         {{"--validation", "", "enable the Khronos validation layer (also FF_VALIDATION=1)",
           [](const char*, CommandLine& c) -> R {
               c.validation = true;
@@ -75,15 +81,30 @@ const std::vector<AppOption>& app_options() {
 const std::vector<Option<CommandLine>>& script_options() {
     using R = std::optional<std::string>;
     static const std::vector<Option<CommandLine>> table = {
-        {"--frames", "N", "number of frames", [](const char* v, CommandLine& c) { return positive(v, c.frames); }},
+        {"--frames", "N", "N scripted input steps (at 60 per second; orbit steps with --orbit)",
+         [](const char* v, CommandLine& c) { return positive(v, c.frames); }},
         {"--screenshot", "FILE", "write the last full-quality frame (.png or .exr)",
          [](const char* v, CommandLine& c) { return file_name(v, c.screenshot); }},
-        {"--orbit", "DEG", "orbit DEG degrees in total over the frames",
+        {"--orbit", "DEG", "orbit DEG degrees in total over the steps",
          [](const char* v, CommandLine& c) -> R {
              if (!parse_float(v, c.orbit_deg)) return std::string("degrees");
              return std::nullopt;
          }},
-        {"--resize", "WxH", "resize the window to WxH at frame N/2",
+        {"--interrupt", "", "one more orbit step while the full frame after the orbit renders (it is cancelled)",
+         [](const char*, CommandLine& c) -> R {
+             c.interrupt = true;
+             return std::nullopt;
+         }},
+        {"--hold", "SECONDS", "then keep running until the scene file has rested that long (reload tests)",
+         [](const char* v, CommandLine& c) -> R {
+             float s = 0.0f;
+             if (!parse_float(v, s) || !(s >= 0.0f) || s > 3600.0f) return std::string("seconds in 0..3600");
+             c.hold_s = s;
+             return std::nullopt;
+         }},
+        {"--stats", "FILE", "write the run's measurements as JSON: preview_fps, input_latency_ms, ui_hz, frames",
+         [](const char* v, CommandLine& c) { return file_name(v, c.stats_path); }},
+        {"--resize", "WxH", "resize the window to WxH at step N/2",
          [](const char* v, CommandLine& c) -> R {
              unsigned w = 0, h = 0;
              char tail = 0;
@@ -127,7 +148,8 @@ std::string usage(App app) {
     for (const SettingOption& o : setting_options()) out += option_usage(o.flags, o.metavar, o.help);
     own(false);
     if (!render) {
-        out += "scripted mode (tests): renders N frames at the scene's camera and resolution, then exits\n";
+        out += "scripted mode (tests, measurements): input steps from the scene's camera, then waits for the view's\n"
+               "final frame, writes the screenshot and exits\n";
         for (const auto& o : script_options()) out += option_usage(o.flags, o.metavar, o.help);
         out += "  exit status: 0, 1 on an error, 3 if the validation layer reported anything\n";
     }
@@ -183,8 +205,9 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
     }
     if (!render) {
         if (!c.screenshot.empty() && c.frames == 0) c.frames = 1;
-        if ((c.orbit_deg != 0.0f || c.resize_w) && c.frames == 0)
-            return fail("--orbit and --resize are for scripted runs (with --frames N)");
+        if ((c.orbit_deg != 0.0f || c.resize_w || c.interrupt || c.hold_s > 0.0 || !c.stats_path.empty()) &&
+            c.frames == 0)
+            return fail("--orbit, --resize, --interrupt, --hold and --stats are for scripted runs (with --frames N)");
     }
     return c;
 }

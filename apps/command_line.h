@@ -29,10 +29,14 @@ struct CommandLine {
     std::string output = "filiform.png";
     std::string stats_path;                 // empty: no stats file
     std::optional<uint32_t> width, height;  // override the scene camera's resolution
-    // filiform-view's scripted mode
+    // filiform-view
+    bool refine = true;  // a refining frame (supersampled surfaces) after the full one
+    // filiform-view's scripted mode (stats_path too: latency and rates as JSON)
     std::string screenshot;
     float orbit_deg = 0.0f;
     uint32_t resize_w = 0, resize_h = 0;
+    bool interrupt = false;  // one more input while the full frame after the orbit renders
+    double hold_s = 0.0;     // then run until the scene file has not changed for this long
 };
 
 // --help's text for one app: its synopsis, then every option it takes, from the table.

@@ -11,7 +11,8 @@
 namespace ff {
 
 struct Error {
-    std::string message;  // one line: "<file>: <field>: <what is wrong>"
+    std::string message;     // one line: "<file>: <field>: <what is wrong>"
+    bool cancelled = false;  // the caller asked for the work to stop (Renderer::render's `proceed`)
 };
 
 template <class T>

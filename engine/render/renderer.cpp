@@ -136,11 +136,14 @@ uint32_t Renderer::hair_method() const {
 // read back by read_back() and reported by collect_stats(). Passes record their work and barriers; none times
 // itself.
 
-void Renderer::run_steps(const std::vector<Step>& steps, PassTimes& times) {
-    // On a GPU the steps go into one submission, each bracketed by timestamps. On a CPU device (lavapipe)
-    // timestamps do not bracket a pass's work (it may still run when the next timestamp is written), so each
-    // step is its own submission, timed on the host.
+bool Renderer::run_steps(const std::vector<Step>& steps, PassTimes& times) {
+    auto proceed = [&](const Step& st) { return !proceed_ || !*proceed_ || (*proceed_)(st.name); };
+    // On a GPU the steps go into one submission, each bracketed by timestamps (and a cancel takes effect before
+    // the submission). On a CPU device (lavapipe) timestamps do not bracket a pass's work (it may still run when
+    // the next timestamp is written), so each step is its own submission, timed on the host.
+    if (steps.empty()) return true;
     if (ctx_->properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        if (!proceed(steps.front())) return false;
         ctx_->run([&](VkCommandBuffer cmd) {
             timer_.begin_frame(cmd);
             for (const Step& st : steps) {
@@ -150,13 +153,15 @@ void Renderer::run_steps(const std::vector<Step>& steps, PassTimes& times) {
             }
         });
         for (auto& [name, ms] : timer_.results()) times.add(name, ms);
-        return;
+        return true;
     }
     for (const Step& st : steps) {
+        if (!proceed(st)) return false;
         auto s0 = std::chrono::steady_clock::now();
         ctx_->run([&](VkCommandBuffer cmd) { st.record(cmd); });
         times.add(st.name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count());
     }
+    return true;
 }
 
 void Renderer::PassTimes::add(const std::string& name, double ms) {
@@ -269,8 +274,15 @@ FrameImage Renderer::read_back(const vk::Buffer& color, const vk::Buffer& depth)
     return img;
 }
 
-Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress) {
+Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(uint32_t, uint32_t)>& progress,
+                                    const std::function<bool(const char*)>& proceed) {
     const auto t0 = std::chrono::steady_clock::now();
+    proceed_ = &proceed;
+    struct Reset {
+        const std::function<bool(const char*)>*& p;
+        ~Reset() { p = nullptr; }
+    } reset{proceed_};
+    auto cancelled = [] { return std::unexpected(Error{"the frame was cancelled", true}); };
     const bool reference = settings_.method == Method::raytrace;
     // The reference traces its own BVH of triangles and segments, whatever the surface path.
     const uint32_t surfaces = !reference && surface_.ray_query ? FF_SURFACES_RAYQUERY : FF_SURFACES_BVH;
@@ -289,11 +301,12 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
         const uint32_t rows = raytrace_->batch_rows(n);
         for (uint32_t row0 = 0; row0 < n; row0 += rows) {
             const uint32_t count = std::min(rows, n - row0);
-            run_steps({{"raytrace", [this, n, row0, count](VkCommandBuffer cmd) {
-                            if (row0 == 0) raytrace_->record_clear(cmd);
-                            raytrace_->record_batch(cmd, frame_, *gpu_, n, row0, count);
-                        }}},
-                      times);
+            if (!run_steps({{"raytrace", [this, n, row0, count](VkCommandBuffer cmd) {
+                                 if (row0 == 0) raytrace_->record_clear(cmd);
+                                 raytrace_->record_batch(cmd, frame_, *gpu_, n, row0, count);
+                             }}},
+                           times))
+                return cancelled();
             if (progress) progress((row0 + count) * n, n * n);
         }
         img = read_back(raytrace_->accum, raytrace_->depth);
@@ -305,13 +318,13 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
             p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * glm::vec3(bg) * bg.a, p.a + (1.0f - p.a) * bg.a);
         }
     } else {
-        run_steps(frame_steps(), times);
+        if (!run_steps(frame_steps(), times)) return cancelled();
         std::vector<TileBand> tile_bands;
         if (tiles_) {
             FF_TRY(planned, tiles_->plan(*ctx_));
             tile_bands = std::move(planned);
         }
-        run_steps(visibility_steps(tile_bands), times);
+        if (!run_steps(visibility_steps(tile_bands), times)) return cancelled();
         vis.bands = tiles_ ? uint32_t(tile_bands.size()) : bands_;
         // Lists: did a band overflow the node pool? Then split the frame finer and build the lists again
         // (shadows and surfaces are still valid). A single row that overflows is reported, not split.
@@ -325,7 +338,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
             uint32_t next = uint32_t(std::min<uint64_t>(h, (uint64_t(bands_) * worst * 5 / 4) / strands_.capacity + 1));
             bands_ = std::max(next, bands_ + 1);
             ++vis.retries;
-            run_steps(visibility_steps({}), times);
+            if (!run_steps(visibility_steps({}), times)) return cancelled();
             vis.bands = bands_;
         }
         mesh_shadows_valid_ = settings_.cache_shadows;

@@ -38,8 +38,12 @@ public:
     // Whether settings that passed validate() select ray queries on this device.
     static bool use_ray_query(const vk::Context& ctx, const RenderSettings& settings);
     // Renders one frame and reads it back. `progress` (done, total) reports long reference renders.
+    // `proceed`, when given, is asked before each pass with the pass's name; when it answers false the frame
+    // stops there and render() fails with Error::cancelled (the viewer cancels frames that input superseded).
+    // A cancelled frame keeps nothing: shadow buffers it had begun are made again by the next frame.
     Result<FrameImage> render(FrameStats* stats = nullptr,
-                              const std::function<void(uint32_t, uint32_t)>& progress = {});
+                              const std::function<void(uint32_t, uint32_t)>& progress = {},
+                              const std::function<bool(const char*)>& proceed = {});
 
     // Moves the camera (same image size). Lights and shadow buffers are unaffected.
     void set_camera(const CameraDesc& camera);
@@ -70,7 +74,8 @@ private:
     };
     std::vector<Step> frame_steps();                                        // shadows .. shading (+ tile counts)
     std::vector<Step> visibility_steps(const std::vector<TileBand>& bands);  // tiles per band, or the lists' bands
-    void run_steps(const std::vector<Step>& steps, PassTimes& times);      // the one timing policy
+    // The one timing policy. False when proceed_ stopped the frame before one of the steps.
+    [[nodiscard]] bool run_steps(const std::vector<Step>& steps, PassTimes& times);
     FrameImage read_back(const vk::Buffer& color, const vk::Buffer& depth) const;
     FrameStats collect_stats(const PassTimes& times, const VisibilityReport& vis,
                              std::chrono::steady_clock::time_point t0) const;
@@ -88,6 +93,7 @@ private:
     std::optional<RaytracePass> raytrace_;  // created on first use of Method::raytrace
     std::optional<LodPass> lod_;            // with settings.lod
     const DrawList* camera_list() const;    // the camera's draw list: the LOD pass's, or the full one
+    const std::function<bool(const char*)>* proceed_ = nullptr;  // during render(): its `proceed`
     vk::Timer timer_;
     vk::Buffer frame_, surface_color_, surface_depth_, out_color_, out_depth_;
     bool mesh_shadows_valid_ = false;

@@ -1,0 +1,821 @@
+#include "viewer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_vulkan.h>
+
+#include "io/output_file.h"
+
+namespace ff::view {
+
+namespace {
+
+const char* mouse_help = "mouse: left drag orbit, middle drag or shift+left drag pan, wheel zoom\n";
+
+std::string timestamp_name() {
+    std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "filiform-%Y%m%d-%H%M%S", &tm);
+    return buf;
+}
+
+void check_imgui_vk(VkResult r) {
+    if (r != VK_SUCCESS) abort_check("ImGui Vulkan backend", __FILE__, __LINE__, vk::result_name(r));
+}
+
+bool same_camera(const CameraDesc& a, const CameraDesc& b) {
+    return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fov_y_deg == b.fov_y_deg &&
+           a.width == b.width && a.height == b.height;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+Viewer::Viewer(CommandLine options, vk::Context& ctx, GLFWwindow* window, VkSurfaceKHR surface)
+    : opt_(std::move(options)), ctx_(ctx), window_(window), surface_(surface), settings_(opt_.settings),
+      refine_(opt_.refine) {
+    controls_ = make_controls(this);
+    help_text_ = keys_help(controls_, mouse_help);
+}
+
+Viewer::~Viewer() {
+    worker_.reset();  // joins the render thread (its device is its own)
+    vkDeviceWaitIdle(ctx_.device);
+    if (imgui_ready_) {
+        ImGui_ImplVulkan_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+    if (imgui_pool_) vkDestroyDescriptorPool(ctx_.device, imgui_pool_, nullptr);
+    swapchain_.reset();
+}
+
+Result<void> Viewer::init() {
+    glfwSetWindowUserPointer(window_, this);
+    // Installed before ImGui's, which then chains to them (imgui_impl_glfw, install_callbacks).
+    glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int b, int a, int m) { self(w).on_mouse_button(b, a, m); });
+    glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) { self(w).on_cursor(x, y); });
+    glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) { self(w).on_scroll(dy); });
+    glfwSetKeyCallback(window_, [](GLFWwindow* w, int k, int, int a, int m) { self(w).on_key(k, a, m); });
+    glfwSetCharCallback(window_, [](GLFWwindow* w, unsigned int c) { self(w).on_char(c); });
+
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    requested_w_ = w;
+    requested_h_ = h;
+    FF_TRY(sc, Swapchain::create(ctx_, surface_, {uint32_t(std::max(w, 1)), uint32_t(std::max(h, 1))}));
+    swapchain_ = std::move(sc);
+
+    // Dear ImGui 1.86's Vulkan backend draws into our render pass; it needs a descriptor pool for
+    // its one font-texture set and a one-shot command buffer to upload the font.
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the working folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForVulkan(window_, true);
+    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
+    VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    dpi.maxSets = 4;
+    dpi.poolSizeCount = 1;
+    dpi.pPoolSizes = &pool_size;
+    FF_VK(vkCreateDescriptorPool(ctx_.device, &dpi, nullptr, &imgui_pool_));
+    ImGui_ImplVulkan_InitInfo info{};
+    info.Instance = ctx_.instance;
+    info.PhysicalDevice = ctx_.physical;
+    info.Device = ctx_.device;
+    info.QueueFamily = ctx_.queue_family;
+    info.Queue = ctx_.queue;
+    info.DescriptorPool = imgui_pool_;
+    info.MinImageCount = swapchain_->min_image_count();
+    info.ImageCount = std::max(swapchain_->image_count(), swapchain_->min_image_count());
+    info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+    info.CheckVkResultFn = check_imgui_vk;
+    if (!ImGui_ImplVulkan_Init(&info, swapchain_->render_pass()))
+        return fail("imgui: the Vulkan backend did not start");
+    ctx_.run([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
+    imgui_ready_ = true;
+
+    if (!opt_.scene_path.empty()) {
+        std::error_code ec;
+        scene_mtime_ = std::filesystem::last_write_time(opt_.scene_path, ec);
+    }
+    RenderWorker::Options wopt;
+    wopt.scene_path = opt_.scene_path;
+    wopt.validation = opt_.validation;
+    wopt.quiet = opt_.quiet;
+    wopt.notify = [] { glfwPostEmptyEvent(); };
+    worker_ = std::make_unique<RenderWorker>(std::move(wopt));
+    if (!opt_.quiet && !opt_.frames) std::fputs(help_text_.c_str(), stderr);
+    return {};
+}
+
+// ---- controls -------------------------------------------------------------------------------------------
+
+std::vector<Control> Viewer::make_controls(Viewer* v) {
+    using K = Control::Kind;
+    std::vector<Control> t;
+    auto toggle = [&](std::string label, std::string names, int key, std::function<bool()> get,
+                      std::function<void(bool)> set, bool same_line = false) {
+        Control c;
+        c.kind = K::toggle;
+        c.label = std::move(label);
+        c.key_names = std::move(names);
+        c.keys = {key};
+        c.get = std::move(get);
+        c.set = std::move(set);
+        c.same_line = same_line;
+        t.push_back(std::move(c));
+        return &t.back();
+    };
+    auto setting = [&](std::string label, std::string names, int key, bool RenderSettings::*field,
+                       bool same_line = false) {
+        toggle(std::move(label), std::move(names), key, [v, field] { return v->settings_.*field; },
+               [v, field](bool on) {
+                   v->settings_.*field = on;
+                   v->settings_changed();
+               },
+               same_line);
+    };
+    auto choice = [&](std::string label, std::string names, std::vector<int> keys, std::vector<int> back,
+                      uint32_t RenderSettings::*field, std::vector<uint32_t> choices) {
+        Control c;
+        c.kind = K::choice;
+        c.label = std::move(label);
+        c.key_names = std::move(names);
+        c.keys = std::move(keys);
+        c.keys_back = std::move(back);
+        c.repeats = !c.keys_back.empty();
+        c.choices = std::move(choices);
+        c.value = [v, field] { return v->settings_.*field; };
+        c.choose = [v, field](uint32_t x) {
+            v->settings_.*field = x;
+            v->settings_changed();
+        };
+        t.push_back(std::move(c));
+    };
+    auto action = [&](std::string label, std::string names, std::vector<int> keys, std::function<void()> act,
+                      bool same_line = false, bool in_panel = true, bool repeats = false) {
+        Control c;
+        c.kind = K::action;
+        c.label = std::move(label);
+        c.key_names = std::move(names);
+        c.keys = std::move(keys);
+        c.act = std::move(act);
+        c.same_line = same_line;
+        c.in_panel = in_panel;
+        c.repeats = repeats;
+        t.push_back(std::move(c));
+    };
+
+    Control* rq = toggle(
+        "ray queries for surfaces", "B", GLFW_KEY_B,
+        [v] { return v->have_shown_ ? v->shown_stats_.surface_path == "rayquery" : v->settings_.surfaces == SurfacePath::rayquery; },
+        [v](bool on) {
+            v->settings_.surfaces = on ? SurfacePath::rayquery : SurfacePath::bvh;
+            v->settings_changed();
+        });
+    rq->enabled = [v] { return v->has_ray_query_; };
+    rq->why_disabled = [v] { return "surfaces: " + v->device_ + " has no ray queries; staying on the BVH path"; };
+    setting("hair", "H", GLFW_KEY_H, &RenderSettings::hair);
+    setting("hair shadows", "S", GLFW_KEY_S, &RenderSettings::hair_shadows, true);
+    toggle("deep opacity", "D", GLFW_KEY_D, [v] { return v->settings_.hair_shadow_mode == HairShadowMode::dom; },
+           [v](bool on) {
+               v->settings_.hair_shadow_mode = on ? HairShadowMode::dom : HairShadowMode::binary;
+               v->settings_changed();
+           });
+    setting("level of detail", "L", GLFW_KEY_L, &RenderSettings::lod, true);
+    toggle("refine after the full frame", "G", GLFW_KEY_G, [v] { return v->refine_; },
+           [v](bool on) { v->refine_ = on; });
+    choice("shadow res", "[ ]", {GLFW_KEY_RIGHT_BRACKET}, {GLFW_KEY_LEFT_BRACKET}, &RenderSettings::shadow_res,
+           {256, 512, 1024, 2048, 4096});
+    choice("PCF", "P", {GLFW_KEY_P}, {}, &RenderSettings::pcf, {1, 3, 5, 7});
+    choice("per-pixel limit", "K", {GLFW_KEY_K}, {}, &RenderSettings::max_per_pixel, {8, 16, 32, 64});
+    action("reset", "R", {GLFW_KEY_R}, [v] {
+        v->camera_.reset();
+        v->touch();
+    }, false, true, true);
+    action("frame", "F", {GLFW_KEY_F}, [v] {
+        if (!v->started_) return;
+        VkExtent2D e = v->swapchain_->extent();
+        v->camera_.frame(v->bounds_, float(e.width) / float(std::max(e.height, 1u)));
+        v->touch();
+    }, true, true, true);
+    action("screenshot", "F12 or C", {GLFW_KEY_F12, GLFW_KEY_C}, [v] { v->take_screenshot(); }, true);
+    action("panel on/off", "Tab", {GLFW_KEY_TAB}, [v] { v->panel_ = !v->panel_; }, false, false);
+    action("this help", "? or F1", {GLFW_KEY_F1}, [v] {
+        v->help_ = !v->help_;
+        v->panel_ = true;
+        std::fputs(v->help_text_.c_str(), stderr);
+    }, false, false);
+    action("quit", "Esc", {GLFW_KEY_ESCAPE}, [v] { glfwSetWindowShouldClose(v->window_, GLFW_TRUE); }, false, false);
+    return t;
+}
+
+std::string Viewer::help_text() { return keys_help(make_controls(nullptr), mouse_help); }
+
+// ---- input ----------------------------------------------------------------------------------------------
+
+void Viewer::touch() {
+    ++version_;
+    last_change_ = now_s();
+    inputs_.push_back({version_, last_change_, -1.0, scripted_input_});
+}
+
+void Viewer::settings_changed() {
+    ++epoch_;
+    touch();
+}
+
+void Viewer::on_mouse_button(int button, int action, int mods) {
+    if (action == GLFW_RELEASE) {
+        drag_ = Drag::none;
+        return;
+    }
+    if (imgui_ready_ && ImGui::GetIO().WantCaptureMouse) return;
+    glfwGetCursorPos(window_, &mouse_x_, &mouse_y_);
+    if (button == GLFW_MOUSE_BUTTON_LEFT) drag_ = (mods & GLFW_MOD_SHIFT) ? Drag::pan : Drag::orbit;
+    else if (button == GLFW_MOUSE_BUTTON_MIDDLE) drag_ = Drag::pan;
+}
+
+void Viewer::on_cursor(double x, double y) {
+    double dx = x - mouse_x_, dy = y - mouse_y_;
+    mouse_x_ = x;
+    mouse_y_ = y;
+    if (drag_ == Drag::none || (dx == 0.0 && dy == 0.0)) return;
+    if (drag_ == Drag::orbit) {
+        // Dragging right turns the scene right (the eye goes left); dragging down lifts the eye.
+        camera_.orbit(float(-dx) * 0.4f, float(dy) * 0.4f);
+    } else {
+        // Cursor positions are in window coordinates; pan expects pixels of a viewport that tall.
+        int wh = 0, ww = 0;
+        glfwGetWindowSize(window_, &ww, &wh);
+        camera_.pan(float(dx), float(dy), uint32_t(std::max(wh, 1)));
+    }
+    touch();
+}
+
+void Viewer::on_scroll(double dy) {
+    if (imgui_ready_ && ImGui::GetIO().WantCaptureMouse) return;
+    camera_.dolly(float(dy));
+    touch();
+}
+
+void Viewer::on_key(int key, int action, int) {
+    if (action == GLFW_RELEASE) return;
+    if (imgui_ready_ && ImGui::GetIO().WantCaptureKeyboard) return;
+    press_key(controls_, key, action == GLFW_REPEAT, [this](const std::string& m) { set_status(m); });
+}
+
+void Viewer::on_char(unsigned int c) {
+    if (imgui_ready_ && ImGui::GetIO().WantCaptureKeyboard) return;
+    if (c == '?') press_key(controls_, GLFW_KEY_F1, false, {});
+}
+
+void Viewer::set_status(std::string s, bool error) {
+    status_ = std::move(s);
+    status_is_error_ = error;
+    std::fprintf(stderr, "filiform-view: %s%s\n", error ? "error: " : "", status_.c_str());
+    update_title();
+}
+
+// ---- the loop -------------------------------------------------------------------------------------------
+
+Quality Viewer::final_quality() const {
+    const bool refines = refine_ && settings_.method != Method::raytrace && settings_.surface_spp < refine_surface_spp;
+    return refines ? Quality::refined : Quality::full;
+}
+
+bool Viewer::settled() const {
+    if (!started_ || worker_->activity().busy) return false;
+    if (failed_version_ == version_) return true;
+    return have_shown_ && shown_.version == version_ && shown_.quality == final_quality() && !awaiting_present_;
+}
+
+void Viewer::handle_events() {
+    for (WorkerEvent& e : worker_->take_events()) {
+        using Kind = WorkerEvent::Kind;
+        switch (e.kind) {
+            case Kind::started:
+            case Kind::scene_loaded: {
+                const bool first = e.kind == Kind::started;
+                device_ = e.device;
+                has_ray_query_ = e.has_ray_query;
+                const bool new_camera = first || !same_camera(e.scene.camera, scene_.camera);
+                scene_ = std::move(e.scene);
+                bounds_ = e.bounds;
+                triangles_ = e.triangles;
+                if (new_camera) camera_.set_home(scene_.camera);
+                started_ = true;
+                if (!first) {
+                    reloads_.push_back({true, e.rss_kib, e.load_ms});
+                    scene_error_.clear();
+                    set_status("reloaded " + opt_.scene_path);
+                } else if (!opt_.quiet) {
+                    std::fprintf(stderr, "device: %s, ray queries %s; scene loaded in %.0f ms\n", device_.c_str(),
+                                 has_ray_query_ ? "available" : "not available", e.load_ms);
+                }
+                settings_changed();
+                break;
+            }
+            case Kind::start_failed:
+                fatal_ = true;
+                fatal_message_ = e.message;
+                glfwSetWindowShouldClose(window_, GLFW_TRUE);
+                break;
+            case Kind::scene_error:
+                reloads_.push_back({false, e.rss_kib, e.load_ms});
+                scene_error_ = e.message;
+                set_status("scene not reloaded, keeping the last good one: " + e.message, true);
+                break;
+            case Kind::frame_error:
+                spans_.push_back({e.request.quality, e.started_s, e.finished_s, false});
+                failed_version_ = e.request.version;
+                set_status(e.message, true);
+                if (opt_.frames) {
+                    fatal_ = true;
+                    fatal_message_ = e.message;
+                }
+                break;
+            case Kind::cancelled:
+                spans_.push_back({e.request.quality, e.started_s, e.finished_s, true});
+                // Cancelled by a reload rather than by a newer request: ask for it again.
+                if (requested_ && requested_->first == e.request.version && requested_->second == e.request.quality)
+                    requested_.reset();
+                break;
+            case Kind::written:
+                if (e.error) set_status(e.message, true);
+                else set_status("wrote " + e.message);
+                if (opt_.frames) {
+                    screenshot_written_ = true;
+                    if (e.error) {
+                        fatal_ = true;
+                        fatal_message_ = e.message;
+                    }
+                }
+                break;
+            case Kind::frame: {
+                spans_.push_back({e.request.quality, e.started_s, e.finished_s, false});
+                const FrameRequest& r = e.request;
+                if (r.quality == Quality::full) {
+                    last_full_version_ = r.version;
+                    last_full_stats_ = e.stats;
+                    update_title();
+                    if (!opt_.quiet) {
+                        std::string line = "frame " + std::to_string(e.stats.width) + "x" +
+                                           std::to_string(e.stats.height) + " " + e.stats.surface_path + ":";
+                        char buf[64];
+                        for (auto& [name, ms] : e.stats.passes) {
+                            std::snprintf(buf, sizeof buf, " %s %.1f", name.c_str(), ms);
+                            line += buf;
+                        }
+                        std::snprintf(buf, sizeof buf, "; GPU %.1f ms, wall %.1f ms", e.stats.gpu_ms, e.stats.wall_ms);
+                        std::fprintf(stderr, "%s%s\n", line.c_str(), buf);
+                    }
+                    if (screenshot_version_ && *screenshot_version_ == r.version) {
+                        worker_->write(r.version, {screenshot_base_ + ".png", screenshot_base_ + ".exr"});
+                        screenshot_version_.reset();
+                    }
+                }
+                // Newer views replace older ones, and a view's better frame its worse one. A full or refining
+                // frame of a view that the input has left since (it finished in the pass that a cancel came
+                // too late for) is not shown: the next frame on screen is one that reflects the input.
+                const bool better = !have_shown_ || r.version > shown_.version ||
+                                    (r.version == shown_.version && r.quality >= shown_.quality);
+                if (!better || (r.quality != Quality::preview && r.version != version_)) break;
+                have_shown_ = true;
+                shown_ = r;
+                shown_stats_ = e.stats;
+                shown_image_ = std::move(e.image);
+                shown_dirty_ = true;
+                awaiting_present_ = true;
+                shown_log_.push_back({r.quality, r.version, shown_stats_.width, shown_stats_.height, e.started_s,
+                                      e.finished_s, -1.0, shown_stats_.gpu_ms});
+                if (r.quality == Quality::preview && r.preview_divisor == preview_divisor_ && !e.fresh) {
+                    // The preview's resolution follows its time: a frame within preview_target_ms keeps up with
+                    // a drag (10 frames a second with the wait for the frame before), one far faster can be
+                    // sharper.
+                    const double ms = (e.finished_s - e.started_s) * 1e3;
+                    if (ms > preview_target_ms * 1.25 && preview_divisor_ < max_preview_divisor) ++preview_divisor_;
+                    else if (ms < preview_target_ms * 0.4 && preview_divisor_ > 2) --preview_divisor_;
+                }
+                break;
+            }
+        }
+    }
+}
+
+void Viewer::ask_for_frame() {
+    if (!started_ || failed_version_ == version_) return;
+    const bool moving = now_s() - last_change_ < quiet_seconds;
+    Quality want;
+    if (moving) {
+        if (have_shown_ && shown_.version == version_) return;
+        want = Quality::preview;
+    } else if (!have_shown_ || shown_.version != version_ || shown_.quality < Quality::full) {
+        want = Quality::full;
+    } else if (shown_.quality < final_quality()) {
+        want = final_quality();
+    } else {
+        return;
+    }
+    if (requested_ && requested_->first == version_ && requested_->second == want) return;
+    // While the worker is on a preview, the newest request waits for it (and replaces older waiting ones).
+    FrameRequest r;
+    r.version = version_;
+    r.epoch = epoch_;
+    r.quality = want;
+    VkExtent2D e = swapchain_->extent();
+    r.camera = camera_.camera(e.width, e.height);
+    r.settings = settings_;
+    r.preview_divisor = preview_divisor_;
+    worker_->request(r);
+    requested_ = {version_, want};
+}
+
+bool Viewer::sync_swapchain() {
+    // Some window systems keep reporting the old size while iconified; nothing is visible either way.
+    if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) return false;
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    if (w <= 0 || h <= 0) return false;
+    if (swapchain_dirty_ || w != requested_w_ || h != requested_h_) {
+        auto ok = swapchain_->recreate({uint32_t(w), uint32_t(h)});
+        if (!ok) {
+            // A window shrinking to nothing between the size query and the swapchain: wait for it.
+            swapchain_dirty_ = true;
+            return false;
+        }
+        const bool resized = w != requested_w_ || h != requested_h_;
+        swapchain_dirty_ = false;
+        requested_w_ = w;
+        requested_h_ = h;
+        if (imgui_ready_) ImGui_ImplVulkan_SetMinImageCount(swapchain_->min_image_count());
+        if (resized) touch();
+        shown_dirty_ = true;  // until the next frame arrives, the last one stretched to the new size
+    }
+    return true;
+}
+
+Result<void> Viewer::present() {
+    const double p0 = now_s();
+    VkExtent2D e = swapchain_->extent();
+    if (shown_dirty_ || display_.size() != size_t(e.width) * e.height * 4) {
+        encoder_.encode(shown_image_, e.width, e.height, swapchain_->bgra(), display_);
+        shown_dirty_ = false;
+    }
+    draw_panel();
+    ImDrawData* draw = ImGui::GetDrawData();
+    auto status = swapchain_->present(display_.data(), [&](VkCommandBuffer cmd) {
+        if (draw && draw->CmdListsCount > 0) ImGui_ImplVulkan_RenderDrawData(draw, cmd);
+    });
+    if (!status) return std::unexpected(status.error());
+    if (*status == Swapchain::Status::out_of_date) swapchain_dirty_ = true;
+    const double t = now_s();
+    redraws_.push_back(p0);
+    present_ms_.push_back((t - p0) * 1e3);
+    if (awaiting_present_) {
+        awaiting_present_ = false;
+        if (!shown_log_.empty()) shown_log_.back().presented = t;
+        for (Input& in : inputs_)
+            if (in.shown_t < 0.0 && in.version <= shown_.version) in.shown_t = t;
+    }
+    return {};
+}
+
+void Viewer::draw_panel() {
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    // What is on screen, in the corner, even with the panel hidden: the viewer's refinement state.
+    const RenderWorker::Activity act = worker_->activity();
+    {
+        std::string what = !started_ ? "loading the scene" : !have_shown_ ? "first frame" : quality_name(shown_.quality);
+        if (have_shown_ && shown_.version != version_) what += " (old view)";
+        if (act.busy) {
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "  | rendering %s: %s %.1f s", quality_name(act.quality), act.pass.c_str(),
+                          now_s() - act.since_s);
+            what += buf;
+        }
+        VkExtent2D e = swapchain_->extent();
+        ImGui::SetNextWindowPos(ImVec2(6.0f, float(e.height) - 6.0f), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+        ImGui::SetNextWindowBgAlpha(0.5f);
+        ImGui::Begin("##state", nullptr,
+                     ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                         ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+        ImGui::TextUnformatted(what.c_str());
+        ImGui::End();
+    }
+    if (panel_) {
+        ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowBgAlpha(0.75f);
+        ImGui::Begin("filiform", &panel_, ImGuiWindowFlags_AlwaysAutoResize);
+        ImGui::TextUnformatted(opt_.scene_path.empty() ? "built-in default scene" : opt_.scene_path.c_str());
+        ImGui::Text("%s", device_.empty() ? "(starting the device)" : device_.c_str());
+        if (!scene_error_.empty()) {
+            ImGui::PushTextWrapPos(420.0f);
+            ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.35f, 1.0f), "scene not reloaded: %s", scene_error_.c_str());
+            ImGui::PopTextWrapPos();
+        }
+        ImGui::Separator();
+        const FrameStats& s = shown_stats_;
+        if (have_shown_) {
+            ImGui::Text("shown: %s %ux%u, %s", quality_name(shown_.quality), s.width, s.height, s.surface_path.c_str());
+            ImGui::Text("frame %.1f ms (GPU %.1f ms)", s.wall_ms, s.gpu_ms);
+            if (ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
+                for (auto& [name, ms] : s.passes) {
+                    ImGui::TableNextRow();
+                    ImGui::TableNextColumn();
+                    ImGui::TextUnformatted(name.c_str());
+                    ImGui::TableNextColumn();
+                    ImGui::Text("%8.2f ms", ms);
+                }
+                ImGui::EndTable();
+            }
+            ImGui::Text("%llu triangles, %llu strands, %llu segments", (unsigned long long)s.triangles,
+                        (unsigned long long)s.strands, (unsigned long long)s.segments);
+            if (settings_.lod)
+                ImGui::Text("lod: %llu strands / %llu segments drawn, %llu culled, %llu thinned, %llu simplified",
+                            (unsigned long long)s.lod_strands, (unsigned long long)s.lod_segments,
+                            (unsigned long long)s.lod_culled, (unsigned long long)s.lod_thinned,
+                            (unsigned long long)s.lod_simplified);
+            ImGui::Text("pixel overflow %llu, pool overflow %llu", (unsigned long long)s.pixel_overflow,
+                        (unsigned long long)s.pool_overflow);
+            if (last_full_version_ != ~0ull && shown_.quality == Quality::preview)
+                ImGui::Text("last full frame %.0f ms", last_full_stats_.wall_ms);
+        }
+        ImGui::Separator();
+        draw_controls(controls_);
+        if (!status_.empty()) {
+            ImGui::PushTextWrapPos(420.0f);
+            if (status_is_error_) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.35f, 1.0f), "%s", status_.c_str());
+            else ImGui::TextDisabled("%s", status_.c_str());
+            ImGui::PopTextWrapPos();
+        }
+        if (help_) {
+            ImGui::Separator();
+            ImGui::TextUnformatted(help_text_.c_str());
+        } else {
+            ImGui::TextDisabled("? keys, Tab hides this panel");
+        }
+        ImGui::End();
+    }
+    ImGui::Render();
+}
+
+void Viewer::update_title() {
+    std::string title = "filiform-view: " + (opt_.scene_path.empty() ? std::string("default scene") : opt_.scene_path);
+    if (last_full_version_ != ~0ull) {
+        char buf[160];
+        const FrameStats& s = last_full_stats_;
+        std::snprintf(buf, sizeof buf, "  %ux%u %.0f ms", s.width, s.height, s.wall_ms);
+        title += buf;
+    }
+    if (!scene_error_.empty()) title += "  [scene error: " + scene_error_ + "]";
+    glfwSetWindowTitle(window_, title.c_str());
+}
+
+void Viewer::take_screenshot() {
+    // The frame on screen may be a preview, or older than the view: the full frame of the view is written,
+    // by the render thread, once it exists.
+    screenshot_base_ = timestamp_name();
+    if (last_full_version_ == version_) {
+        worker_->write(version_, {screenshot_base_ + ".png", screenshot_base_ + ".exr"});
+    } else {
+        screenshot_version_ = version_;
+        set_status("screenshot: waiting for the full frame");
+    }
+}
+
+void Viewer::poll_scene_file() {
+    if (opt_.scene_path.empty() || now_s() < next_poll_) return;
+    next_poll_ = now_s() + scene_poll_seconds;
+    std::error_code ec;
+    auto mtime = std::filesystem::last_write_time(opt_.scene_path, ec);
+    if (ec || mtime == scene_mtime_) return;  // a file briefly missing while an editor saves is not a change
+    scene_mtime_ = mtime;
+    last_scene_change_ = now_s();
+    if (!opt_.quiet) std::fprintf(stderr, "filiform-view: %s changed, reloading\n", opt_.scene_path.c_str());
+    worker_->reload();
+}
+
+int Viewer::run() {
+    const double t_start = now_s();
+    phase_t_ = t_start;
+    while (!glfwWindowShouldClose(window_) && phase_ != Phase::done) {
+        // A new frame is shown at once; otherwise the picture and panel are redrawn at ui_redraw_hz while
+        // something changes or renders (60 Hz while the panel itself is handled), and only for input and the
+        // file poll when idle. Input events wake the loop far more often than that, and on a CPU device every
+        // redraw takes time from the renderer.
+        const RenderWorker::Activity act = worker_->activity();
+        const bool moving = now_s() - last_change_ < quiet_seconds;
+        const bool active = opt_.frames || act.busy || moving || awaiting_present_ || !started_;
+        const bool panel_input = imgui_ready_ && (ImGui::GetIO().WantCaptureMouse || ImGui::GetIO().WantTextInput);
+        const double interval = active ? 1.0 / (panel_input ? 60.0 : ui_redraw_hz) : scene_poll_seconds;
+        const double due = redraws_.empty() ? 0.0 : redraws_.back() + interval;
+        glfwWaitEventsTimeout(std::max(due - now_s(), 0.001));
+        handle_events();
+        if (fatal_) break;
+        if (opt_.frames) script_step();
+        poll_scene_file();
+        if (!sync_swapchain()) continue;  // minimized: nothing to draw into
+        ask_for_frame();
+        if (!awaiting_present_ && now_s() < due) continue;
+        auto presented = present();
+        if (!presented) {
+            std::fprintf(stderr, "filiform-view: error: %s\n", presented.error().message.c_str());
+            return 1;
+        }
+    }
+    int status = 0;
+    if (fatal_) {
+        std::fprintf(stderr, "filiform-view: error: %s\n", fatal_message_.c_str());
+        status = 1;
+    }
+    if (!opt_.stats_path.empty() && opt_.frames && status == 0) {
+        auto ok = write_stats(opt_.stats_path);
+        if (!ok) {
+            std::fprintf(stderr, "filiform-view: error: %s\n", ok.error().message.c_str());
+            status = 1;
+        }
+    }
+    worker_->stop();
+    const uint32_t all = ctx_.validation_messages() + worker_->validation_messages();
+    if (status == 0 && all > 0) {
+        std::fprintf(stderr, "filiform-view: %u validation message(s)\n", all);
+        status = 3;
+    }
+    return status;
+}
+
+// ---- the script -----------------------------------------------------------------------------------------
+
+void Viewer::script_step() {
+    const double t = now_s();
+    auto next = [&](Phase p) {
+        phase_ = p;
+        phase_t_ = t;
+    };
+    switch (phase_) {
+        case Phase::start:
+            if (!settled()) return;
+            next(Phase::orbit);
+            next_step_t_ = t;
+            orbit_t0_ = t;
+            return;
+        case Phase::orbit: {
+            if (t < next_step_t_) return;
+            next_step_t_ += 1.0 / script_input_hz;
+            if (opt_.resize_w && steps_done_ == opt_.frames / 2) {
+                glfwSetWindowSize(window_, int(opt_.resize_w), int(opt_.resize_h));
+                // The X server answers asynchronously; give it a moment to report the new size.
+                for (double until = now_s() + 3.0; now_s() < until;) {
+                    int w = 0, h = 0;
+                    glfwGetFramebufferSize(window_, &w, &h);
+                    if (uint32_t(w) == opt_.resize_w && uint32_t(h) == opt_.resize_h) break;
+                    glfwWaitEventsTimeout(0.02);
+                }
+            }
+            scripted_input_ = true;
+            camera_.orbit(opt_.orbit_deg / float(opt_.frames), 0.0f);
+            touch();
+            scripted_input_ = false;
+            if (++steps_done_ == opt_.frames) {
+                orbit_t1_ = now_s();
+                next(Phase::settle);
+            }
+            return;
+        }
+        case Phase::settle:
+            if (!settled()) return;
+            next(opt_.interrupt ? Phase::interrupt : Phase::hold);
+            if (opt_.interrupt) {
+                // Orbit once more, then wait until the full frame of that view is well under way.
+                camera_.orbit(1.0f, 0.0f);
+                touch();
+            }
+            return;
+        case Phase::interrupt: {
+            const RenderWorker::Activity act = worker_->activity();
+            // During the first pass of the full frame of the view at rest, so that a pass boundary is still
+            // ahead. A first pass too quick to catch ends first; then the view is turned again, 20 times at most.
+            if (settled() && ++interrupt_tries_ < 20) {
+                camera_.orbit(1.0f, 0.0f);
+                touch();
+                return;
+            }
+            if (!(act.busy && act.quality == Quality::full && requested_ && requested_->first == version_ &&
+                  act.pass_index == 1) && interrupt_tries_ < 20)
+                return;
+            camera_.orbit(opt_.orbit_deg >= 0.0f ? 2.0f : -2.0f, 0.0f);
+            touch();
+            opt_.interrupt = false;
+            next(Phase::settle);
+            return;
+        }
+        case Phase::hold:
+            // The scene file may be edited (the reload tests): wait for it to rest for --hold seconds.
+            if (t - std::max(phase_t_, last_scene_change_) < opt_.hold_s || !settled()) return;
+            next(Phase::finish);
+            return;
+        case Phase::finish:
+            if (opt_.screenshot.empty()) {
+                next(Phase::done);
+                return;
+            }
+            if (!screenshot_asked_) {
+                screenshot_asked_ = true;
+                if (last_full_version_ == version_) {
+                    worker_->write(version_, {opt_.screenshot});
+                } else {
+                    fatal_ = true;
+                    fatal_message_ = "the view has no full-quality frame to write";
+                }
+                return;
+            }
+            if (screenshot_written_) next(Phase::done);
+            return;
+        case Phase::done: return;
+    }
+}
+
+Result<void> Viewer::write_stats(const std::string& path) const {
+    // Frames per second shown while the scripted orbit moved the view: previews presented from its first input
+    // to the first frame that showed its last.
+    double orbit_end = orbit_t1_;
+    std::vector<double> latencies;
+    for (const Input& in : inputs_) {
+        if (in.shown_t >= 0.0) latencies.push_back((in.shown_t - in.t) * 1e3);
+        if (in.scripted_orbit && in.shown_t > orbit_end) orbit_end = in.shown_t;
+    }
+    uint32_t previews = 0;
+    for (const Shown& s : shown_log_)
+        if (s.quality == Quality::preview && s.presented >= orbit_t0_ && s.presented <= orbit_end) ++previews;
+    const double orbit_s = orbit_end - orbit_t0_;
+    // Redraws while a full or refining frame was being rendered.
+    double busy_s = 0.0;
+    uint32_t busy_redraws = 0, cancelled = 0;
+    for (const Span& sp : spans_) {
+        cancelled += sp.cancelled;
+        if (sp.quality == Quality::preview) continue;
+        busy_s += sp.finished - sp.started;
+        for (double r : redraws_) busy_redraws += r >= sp.started && r < sp.finished;
+    }
+    const double t0 = redraws_.empty() ? 0.0 : redraws_.front();
+    const double total_s = redraws_.size() > 1 ? redraws_.back() - t0 : 0.0;
+    std::string j = "{\n";
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "  \"preview_fps\": %.3f,\n  \"input_latency_ms\": %.3f,\n  \"ui_hz\": %.3f,\n"
+                  "  \"ui_hz_while_rendering\": %.3f,\n  \"ui_redraws_while_rendering\": %u,\n"
+                  "  \"rendering_s\": %.4f,\n  \"cancelled_frames\": %u,\n  \"inputs\": %zu,\n",
+                  orbit_s > 0.0 ? previews / orbit_s : 0.0, median(latencies),
+                  total_s > 0.0 ? double(redraws_.size() - 1) / total_s : 0.0,
+                  busy_s > 0.0 ? busy_redraws / busy_s : 0.0, busy_redraws, busy_s, cancelled, inputs_.size());
+    j += buf;
+    j += "  \"frames\": [";
+    for (size_t i = 0; i < shown_log_.size(); ++i) {
+        const Shown& s = shown_log_[i];
+        std::snprintf(buf, sizeof buf,
+                      "%s\n    {\"quality\": \"%s\", \"version\": %llu, \"width\": %u, \"height\": %u, "
+                      "\"render_ms\": %.3f, \"gpu_ms\": %.3f, \"shown_s\": %.4f}",
+                      i ? "," : "", quality_name(s.quality), (unsigned long long)s.version, s.width, s.height,
+                      (s.finished - s.started) * 1e3, s.gpu_ms, s.presented < 0.0 ? -1.0 : s.presented - t0);
+        j += buf;
+    }
+    j += "\n  ],\n  \"inputs_shown\": [";
+    for (size_t i = 0; i < inputs_.size(); ++i) {
+        const Input& in = inputs_[i];
+        std::snprintf(buf, sizeof buf, "%s\n    {\"version\": %llu, \"t_s\": %.4f, \"latency_ms\": %.3f}", i ? "," : "",
+                      (unsigned long long)in.version, in.t - t0, in.shown_t < 0.0 ? -1.0 : (in.shown_t - in.t) * 1e3);
+        j += buf;
+    }
+    j += "\n  ],\n  \"reloads\": [";
+    for (size_t i = 0; i < reloads_.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%s\n    {\"ok\": %s, \"rss_kib\": %llu, \"load_ms\": %.3f}", i ? "," : "",
+                      reloads_[i].ok ? "true" : "false", (unsigned long long)reloads_[i].rss_kib, reloads_[i].load_ms);
+        j += buf;
+    }
+    std::snprintf(buf, sizeof buf, "\n  ],\n  \"redraw_ms\": %.3f,\n  \"last_version\": %llu\n}\n",
+                  median(present_ms_), (unsigned long long)version_);
+    j += buf;
+    FF_TRY(staged, stage_text(path, j));
+    return staged.commit();
+}
+
+}  // namespace ff::view
