@@ -3,6 +3,7 @@
 // through swapchain recreation cleanly, and a bad scene must fail with one error line.
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,8 +14,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.h"
 
@@ -75,6 +78,32 @@ protected:
         return r;
     }
 
+    // The command line run() would run, for spawn().
+    std::string command(const std::string& binary, const std::string& args, const fs::path& err) {
+        return "cd " + quoted(dir_) + " && xvfb-run -a -n " + std::to_string(100 + getpid() % 800) +
+               " env FF_VALIDATION=1 XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
+               quoted(cli_test::app(binary.c_str())) + " " + args + " 2>" + quoted(err) + " >/dev/null";
+    }
+    static pid_t spawn(const std::string& cmd) {
+        pid_t pid = fork();
+        if (pid == 0) {
+            execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        return pid;
+    }
+    // The exit status, or -1 if it did not end within `seconds` (then it is killed).
+    static int wait_exit(pid_t pid, double seconds) {
+        for (double t = 0.0; t < seconds; t += 0.05) {
+            int raw = 0;
+            if (waitpid(pid, &raw, WNOHANG) == pid) return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+        return -1;
+    }
+
     fs::path dir_;
 };
 
@@ -85,9 +114,9 @@ double mean_rgb_difference(const FrameImage& a, const FrameImage& b) {
     return sum / (3.0 * double(a.rgba.size()));
 }
 
-// The viewer renders through the same Renderer as filiform-render (from a shared GpuScene, at the
-// window's size = the scene camera's), so after 8-bit PNG quantization the two should agree to well
-// under one level; 1/255 in linear RGB allows for nothing but rounding.
+// The viewer renders through the same Renderer as filiform-render (on its render thread, at the window's size =
+// the scene camera's): the screenshot is the full-quality frame, pixel for pixel filiform-render's (the
+// refining frame shown after it is not what screenshots write).
 TEST_F(Viewer, ScreenshotMatchesRender) {
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
     ViewerRun r = run("filiform-render", "scene.json -o render.png -q", false);
@@ -103,7 +132,7 @@ TEST_F(Viewer, ScreenshotMatchesRender) {
     ASSERT_EQ(b->height, 72u);
     ASSERT_EQ(a->width, b->width);
     ASSERT_EQ(a->height, b->height);
-    EXPECT_LT(mean_rgb_difference(*a, *b), 1.0 / 255.0);
+    EXPECT_TRUE(a->rgba == b->rgba) << "mean difference " << mean_rgb_difference(*a, *b);
 }
 
 // Orbit (preview frames in between) and a resize at frame N/2: the swapchain and both renderers are
@@ -151,6 +180,114 @@ TEST_F(Viewer, HairShadowModesAsInFiliformRender) {
         ViewerRun ok = run("filiform-view", std::string("scene.json --hair-shadows ") + mode + " --frames 1 -q", true);
         EXPECT_EQ(ok.status, 0) << mode << ": " << ok.err;
     }
+}
+
+// The window never waits for the renderer. A slow full frame (shadow buffers remade every frame at 2048^2) is
+// rendered on the render thread while the window keeps redrawing (a viewer that rendered on its input thread
+// would redraw 0 times during one); an input during the full frame after the orbit (--interrupt) cancels it at
+// a pass boundary, and no frame of the view it left is shown after the input: the next frame on screen
+// reflects it, and the run ends on that view's refined frame.
+TEST_F(Viewer, PanelKeepsDrawingAndInputCancelsTheFullFrame) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
+    ViewerRun v = run("filiform-view",
+                      "scene.json --shadow-cache off --shadow-res 2048 --frames 6 --orbit 36 --interrupt "
+                      "--stats stats.json -q",
+                      true);
+    ASSERT_EQ(v.status, 0) << v.err;
+    nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "stats.json"));
+    const auto& frames = j["frames"];
+    uint32_t slow = 0;
+    for (const auto& f : frames) slow += f["quality"] != "preview";
+    ASSERT_GE(slow, 3u);  // the first view, the orbit's end and the interrupt's view
+    EXPECT_GT(j["rendering_s"].get<double>(), 0.2);
+    // Counted frames: the window's redraws while full or refining frames rendered, against those frames.
+    EXPECT_GE(j["ui_redraws_while_rendering"].get<uint32_t>(), 3 * slow) << j.dump(1);
+    EXPECT_GE(j["cancelled_frames"].get<uint32_t>(), 1u) << j.dump(1);
+    const uint64_t last = j["last_version"];
+    const auto& inputs = j["inputs_shown"];
+    ASSERT_FALSE(inputs.empty());
+    const double interrupt_t = inputs.back()["t_s"];
+    EXPECT_EQ(inputs.back()["version"].get<uint64_t>(), last);
+    EXPECT_GE(inputs.back()["latency_ms"].get<double>(), 0.0) << "the last input's view was never shown";
+    for (const auto& f : frames)
+        if (f["shown_s"].get<double>() > interrupt_t)
+            EXPECT_EQ(f["version"].get<uint64_t>(), last) << "a frame of the view before the input: " << f.dump();
+    EXPECT_EQ(frames.back()["version"].get<uint64_t>(), last);
+    EXPECT_EQ(frames.back()["quality"], "refined");
+    for (const char* key : {"preview_fps", "input_latency_ms", "ui_hz"}) EXPECT_GT(j[key].get<double>(), 0.0) << key;
+}
+
+// A hot-reload storm: the scene file is replaced 20 times while the viewer runs, half of the edits bad (a
+// truncated file, a field out of range, a missing hair file, an unknown shape). Each bad edit is one error line
+// and leaves the last good scene on screen; the run ends on the last good scene (its screenshot is
+// filiform-render's frame of it), and resident memory after the last good reload is within 16 MiB of the
+// third's.
+TEST_F(Viewer, HotReloadStormEndsOnTheLastGoodScene) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
+    auto variant = [](int i) {
+        std::string text = small_scene;
+        auto swap = [&](const std::string& from, const std::string& to) {
+            text.replace(text.find(from), from.size(), to);
+            return text;
+        };
+        swap("\"count\": 400", "\"count\": " + std::to_string(300 + 25 * i));
+        if (i % 4 != 1 && i % 4 != 2) return text;
+        switch ((i / 4 * 2 + (i % 4 == 2)) % 5) {  // two bad edits in every four, of five kinds in turn
+            case 0: return text.substr(0, text.size() / 2);
+            case 1: return swap("\"fov_y\": 35", "\"fov_y\": 235");
+            case 2: return swap("\"generator\": \"scalp\"", "\"file\": \"missing.hair\"");
+            case 3: return swap("\"shape\": \"sphere\"", "\"shape\": \"sphear\"");
+            default: return swap("\"cone_deg\": 30", "\"cone_deg\": 95");
+        }
+    };
+    const fs::path err = dir_ / "stderr.txt";
+    pid_t pid = spawn(command("filiform-view", "scene.json --frames 1 --hold 3 --screenshot view.png --stats stats.json",
+                              err));
+    auto count = [&](const std::string& what) {
+        std::string text = read_file(err);
+        size_t n = 0;
+        for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    };
+    auto wait_for = [&](auto done) {
+        for (double t = 0.0; t < 60.0; t += 0.05) {
+            if (done()) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        return false;
+    };
+    ASSERT_TRUE(wait_for([&] { return count("scene loaded in") == 1; })) << read_file(err);
+    int bad = 0, last_good = -1;
+    for (int i = 0; i < 20; ++i) {
+        const std::string text = variant(i);
+        const bool is_bad = i % 4 == 1 || i % 4 == 2;
+        bad += is_bad;
+        if (!is_bad) last_good = i;
+        // Replaced whole, as editors save: written aside, then renamed over the scene file.
+        std::ofstream(dir_ / "next.json") << text;
+        fs::rename(dir_ / "next.json", dir_ / "scene.json");
+        ASSERT_TRUE(wait_for([&] { return count("filiform-view: reloaded") + count("scene not reloaded") == size_t(i + 1); }))
+            << "edit " << i << " was not answered:\n" << read_file(err);
+    }
+    ASSERT_EQ(wait_exit(pid, 120.0), 0) << read_file(err);
+    EXPECT_EQ(count("error:"), size_t(bad)) << read_file(err);
+    EXPECT_EQ(count("scene not reloaded"), size_t(bad));
+    nlohmann::json j = nlohmann::json::parse(read_file(dir_ / "stats.json"));
+    std::vector<uint64_t> rss;
+    for (const auto& r : j["reloads"])
+        if (r["ok"].get<bool>()) rss.push_back(r["rss_kib"]);
+    ASSERT_EQ(rss.size(), size_t(20 - bad));
+    EXPECT_LT(int64_t(rss.back()) - int64_t(rss[2]), 16 * 1024) << "resident memory grew from " << rss[2] / 1024
+                                                               << " MiB to " << rss.back() / 1024 << " MiB";
+    std::printf("[ reloads  ] resident memory %llu MiB after the third good reload, %llu MiB after the last\n",
+                (unsigned long long)rss[2] / 1024, (unsigned long long)rss.back() / 1024);
+    std::ofstream(dir_ / "last_good.json") << variant(last_good);
+    ViewerRun r = run("filiform-render", "last_good.json -o render.png -q", false);
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto a = read_frame(dir_ / "render.png");
+    auto b = read_frame(dir_ / "view.png");
+    ASSERT_TRUE(a.has_value() && b.has_value());
+    EXPECT_TRUE(a->rgba == b->rgba) << "mean difference " << mean_rgb_difference(*a, *b);
 }
 
 TEST_F(Viewer, BadSceneFailsWithOneErrorLine) {

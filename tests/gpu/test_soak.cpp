@@ -122,5 +122,60 @@ TEST_F(Soak, ReloadLoopReturnsMemory) {
                 cycles, double(resident_bytes()) / kMiB - double(rss) / kMiB, double(device_before) / kMiB);
 }
 
+
+// A frame cancelled at a pass boundary (Renderer::render's `proceed`, as the viewer cancels frames that input
+// superseded) fails with Error::cancelled and keeps nothing: cancelled inside the first frame's shadow passes,
+// inside a later frame's visibility, or before anything, the next frame equals a fresh renderer's to the bit.
+// `proceed` sees the frame's passes in order, the same names FrameStats reports.
+class CancelledFrame : public GpuTest {};
+
+TEST_F(CancelledFrame, KeepsNothing) {
+    Scene scene = parse(scene_a);
+    auto geo = load_geometry(scene);
+    ASSERT_TRUE(geo.has_value()) << geo.error().message;
+    for (Visibility v : {Visibility::lists, Visibility::mask}) {
+        SCOPED_TRACE(v == Visibility::mask ? "mask" : "lists");
+        RenderSettings settings;
+        settings.shadow_res = 256;
+        settings.visibility = v;
+        auto fresh = Renderer::create(context(), scene, *geo, settings);
+        ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
+        FrameStats stats;
+        auto expected = (*fresh)->render(&stats);
+        ASSERT_TRUE(expected.has_value()) << expected.error().message;
+        std::vector<std::string> first_passes;
+        for (auto& [name, ms] : stats.passes) first_passes.push_back(name);
+        ASSERT_GE(first_passes.size(), 5u);
+
+        // Every pass of a first frame in turn as the one that is cancelled.
+        for (size_t stop_at = 0; stop_at < first_passes.size(); ++stop_at) {
+            SCOPED_TRACE("cancelled before " + first_passes[stop_at]);
+            auto r = Renderer::create(context(), scene, *geo, settings);
+            ASSERT_TRUE(r.has_value()) << r.error().message;
+            std::vector<std::string> seen;
+            auto cancelled = (*r)->render(nullptr, {}, [&](const char* pass) {
+                // Steps of one name add up in FrameStats: count distinct names in first-run order.
+                if (seen.empty() || seen.back() != pass) seen.push_back(pass);
+                return !(seen.size() == stop_at + 1);
+            });
+            ASSERT_FALSE(cancelled.has_value());
+            EXPECT_TRUE(cancelled.error().cancelled) << cancelled.error().message;
+            ASSERT_EQ(seen.size(), stop_at + 1);
+            for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], first_passes[i]);
+            auto next = (*r)->render();
+            ASSERT_TRUE(next.has_value()) << next.error().message;
+            EXPECT_TRUE(next->rgba == expected->rgba) << "the frame after the cancelled one differs";
+            EXPECT_TRUE(next->depth == expected->depth);
+            // And a cancel in the middle of a later frame (the shadow buffers cached by then).
+            auto late = (*r)->render(nullptr, {}, [](const char* pass) { return std::string(pass) != "strands.shade"; });
+            ASSERT_FALSE(late.has_value());
+            EXPECT_TRUE(late.error().cancelled);
+            auto again = (*r)->render();
+            ASSERT_TRUE(again.has_value()) << again.error().message;
+            EXPECT_TRUE(again->rgba == expected->rgba);
+        }
+    }
+}
+
 }  // namespace
 }  // namespace ff::test
