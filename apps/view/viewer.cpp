@@ -49,6 +49,14 @@ Viewer::Viewer(CommandLine options, vk::Context& ctx, GLFWwindow* window, VkSurf
       refine_(opt_.refine) {
     controls_ = make_controls(this);
     help_text_ = keys_help(controls_, mouse_help);
+    // Each key does one thing: a key in two rows would run only the first.
+    std::vector<int> keys;
+    for (const Control& c : controls_) {
+        keys.insert(keys.end(), c.keys.begin(), c.keys.end());
+        keys.insert(keys.end(), c.keys_back.begin(), c.keys_back.end());
+    }
+    std::sort(keys.begin(), keys.end());
+    FF_CHECK(std::adjacent_find(keys.begin(), keys.end()) == keys.end());
 }
 
 Viewer::~Viewer() {
@@ -475,7 +483,9 @@ Result<void> Viewer::present() {
     const double p0 = now_s();
     VkExtent2D e = swapchain_->extent();
     if (shown_dirty_ || display_.size() != size_t(e.width) * e.height * 4) {
+        const double e0 = now_s();
         encoder_.encode(shown_image_, e.width, e.height, swapchain_->bgra(), display_);
+        encode_ms_.push_back((now_s() - e0) * 1e3);
         shown_dirty_ = false;
     }
     draw_panel();
@@ -811,8 +821,8 @@ Result<void> Viewer::write_stats(const std::string& path) const {
                       reloads_[i].ok ? "true" : "false", (unsigned long long)reloads_[i].rss_kib, reloads_[i].load_ms);
         j += buf;
     }
-    std::snprintf(buf, sizeof buf, "\n  ],\n  \"redraw_ms\": %.3f,\n  \"last_version\": %llu\n}\n",
-                  median(present_ms_), (unsigned long long)version_);
+    std::snprintf(buf, sizeof buf, "\n  ],\n  \"redraw_ms\": %.3f,\n  \"encode_ms\": %.3f,\n  \"last_version\": %llu\n}\n",
+                  median(present_ms_), median(encode_ms_), (unsigned long long)version_);
     j += buf;
     FF_TRY(staged, stage_text(path, j));
     return staged.commit();

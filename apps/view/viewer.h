@@ -152,7 +152,7 @@ private:
         uint64_t rss_kib;
         double load_ms;
     };
-    std::vector<double> redraws_, present_ms_;
+    std::vector<double> redraws_, present_ms_, encode_ms_;  // redraw start times; redraw and encoding times
     std::vector<Input> inputs_;
     std::vector<Shown> shown_log_;
     std::vector<Span> spans_;  // frames that ended, cancelled or not
