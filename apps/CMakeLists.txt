@@ -6,8 +6,8 @@ target_link_libraries(filiform-render PRIVATE ff_engine)
 # (Debian's libimgui.a carries the GLFW and Vulkan backends, and takes stb_truetype/stb_rect_pack from
 # Debian's libstb rather than embedding them, so that library is linked too).
 find_library(STB_LIBRARY stb REQUIRED)
-add_executable(filiform-view view/main.cpp view/viewer.cpp view/render_worker.cpp view/controls.cpp view/display.cpp
-               command_line.cpp)
+add_executable(filiform-view view/main.cpp view/viewer.cpp view/panel.cpp view/script.cpp view/render_worker.cpp
+               view/controls.cpp view/display.cpp command_line.cpp)
 target_include_directories(filiform-view PRIVATE ${IMGUI_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(filiform-view PRIVATE ff_engine glfw ${IMGUI_LIBRARY} ${STB_LIBRARY})
 
