@@ -346,10 +346,11 @@ void Viewer::handle_events() {
             case Kind::frame_error:
                 spans_.push_back({e.request.quality, e.started_s, e.finished_s, false});
                 failed_version_ = e.request.version;
-                set_status(e.message, true);
-                if (opt_.frames) {
+                if (opt_.frames) {  // the script ends with the error (one line, at exit)
                     fatal_ = true;
                     fatal_message_ = e.message;
+                } else {
+                    set_status(e.message, true);
                 }
                 break;
             case Kind::cancelled:
@@ -359,15 +360,12 @@ void Viewer::handle_events() {
                     requested_.reset();
                 break;
             case Kind::written:
-                if (e.error) set_status(e.message, true);
-                else set_status("wrote " + e.message);
                 if (opt_.frames) {
                     screenshot_written_ = true;
-                    if (e.error) {
-                        fatal_ = true;
-                        fatal_message_ = e.message;
-                    }
+                    fatal_ = e.error;
+                    fatal_message_ = e.message;
                 }
+                if (!opt_.frames || !e.error) set_status(e.error ? e.message : "wrote " + e.message, e.error);
                 break;
             case Kind::frame: {
                 spans_.push_back({e.request.quality, e.started_s, e.finished_s, false});
@@ -387,7 +385,7 @@ void Viewer::handle_events() {
                         std::snprintf(buf, sizeof buf, "; GPU %.1f ms, wall %.1f ms", e.stats.gpu_ms, e.stats.wall_ms);
                         std::fprintf(stderr, "%s%s\n", line.c_str(), buf);
                     }
-                    if (screenshot_version_ && *screenshot_version_ == r.version) {
+                    if (screenshot_version_ && *screenshot_version_ <= r.version) {  // or of the view moved to
                         worker_->write(r.version, {screenshot_base_ + ".png", screenshot_base_ + ".exr"});
                         screenshot_version_.reset();
                     }
