@@ -74,7 +74,8 @@ public:
         } else {
             FF_TRY(parsed, load_scene_file(path));
             for (auto& w : parsed.warnings) std::fprintf(stderr, "filiform-view: warning: %s\n", w.c_str());
-            out.scene = std::move(parsed.scene);
+            // An animated scene is shown at its first frame.
+            out.scene = scene_at_frame(parsed.scene, first_frame(parsed.scene));
         }
         FF_TRY(geometry, load_geometry(out.scene, [&](const std::string& s) {
             if (!quiet) std::fprintf(stderr, "  %s\n", s.c_str());
@@ -97,6 +98,7 @@ public:
             cam.width = std::max(1u, (cam.width + d - 1) / d);
             cam.height = std::max(1u, (cam.height + d - 1) / d);
             s.hair_shadows = false;
+            s.cache_shadows = true;  // made once per preview renderer, even where full frames remake them
             s.fragment_budget = std::max<uint64_t>(s.fragment_budget / 4, 16ull << 20);
             s.raytrace_spp = std::min(s.raytrace_spp, 4u);  // the reference: a sixteenth of its samples or fewer
             // Coarser level of detail: thinned strands are widened to keep their coverage, so the preview keeps

@@ -146,9 +146,10 @@ Result<void> Viewer::write_stats(const std::string& path) const {
         const Shown& s = shown_log_[i];
         std::snprintf(buf, sizeof buf,
                       "%s\n    {\"quality\": \"%s\", \"version\": %llu, \"width\": %u, \"height\": %u, "
-                      "\"render_ms\": %.3f, \"gpu_ms\": %.3f, \"shown_s\": %.4f}",
+                      "\"render_ms\": %.3f, \"gpu_ms\": %.3f, \"finished_s\": %.4f, \"shown_s\": %.4f}",
                       i ? "," : "", quality_name(s.quality), (unsigned long long)s.version, s.width, s.height,
-                      (s.finished - s.started) * 1e3, s.gpu_ms, s.presented < 0.0 ? -1.0 : s.presented - t0);
+                      (s.finished - s.started) * 1e3, s.gpu_ms, s.finished - t0,
+                      s.presented < 0.0 ? -1.0 : s.presented - t0);
         j += buf;
     }
     j += "\n  ],\n  \"inputs_shown\": [";

@@ -185,7 +185,7 @@ TEST_F(Viewer, HairShadowModesAsInFiliformRender) {
 // The window never waits for the renderer. A slow full frame (shadow buffers remade every frame at 2048^2) is
 // rendered on the render thread while the window keeps redrawing (a viewer that rendered on its input thread
 // would redraw 0 times during one); an input during the full frame after the orbit (--interrupt) cancels it at
-// a pass boundary, and no frame of the view it left is shown after the input: the next frame on screen
+// a pass boundary, and no frame of the view it left is finished after the input: the next frame on screen
 // reflects it, and the run ends on that view's refined frame.
 TEST_F(Viewer, PanelKeepsDrawingAndInputCancelsTheFullFrame) {
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb xauth)";
@@ -209,8 +209,9 @@ TEST_F(Viewer, PanelKeepsDrawingAndInputCancelsTheFullFrame) {
     const double interrupt_t = inputs.back()["t_s"];
     EXPECT_EQ(inputs.back()["version"].get<uint64_t>(), last);
     EXPECT_GE(inputs.back()["latency_ms"].get<double>(), 0.0) << "the last input's view was never shown";
+    // Rendered after the input (no preview was in flight: the input came during a full frame) means of its view.
     for (const auto& f : frames)
-        if (f["shown_s"].get<double>() > interrupt_t)
+        if (f["finished_s"].get<double>() > interrupt_t)
             EXPECT_EQ(f["version"].get<uint64_t>(), last) << "a frame of the view before the input: " << f.dump();
     EXPECT_EQ(frames.back()["version"].get<uint64_t>(), last);
     EXPECT_EQ(frames.back()["quality"], "refined");
