@@ -1,4 +1,4 @@
-add_executable(filiform-render render_main.cpp command_line.cpp)
+add_executable(filiform-render render_main.cpp command_line.cpp sequence.cpp)
 target_link_libraries(filiform-render PRIVATE ff_engine)
 
 # The interactive viewer (apps/view): a window thread with its own Vulkan device for the swapchain and the
@@ -7,7 +7,7 @@ target_link_libraries(filiform-render PRIVATE ff_engine)
 # Debian's libstb rather than embedding them, so that library is linked too).
 find_library(STB_LIBRARY stb REQUIRED)
 add_executable(filiform-view view/main.cpp view/viewer.cpp view/panel.cpp view/script.cpp view/render_worker.cpp
-               view/controls.cpp view/display.cpp command_line.cpp)
+               view/controls.cpp view/display.cpp command_line.cpp sequence.cpp)
 target_include_directories(filiform-view PRIVATE ${IMGUI_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(filiform-view PRIVATE ff_engine glfw ${IMGUI_LIBRARY} ${STB_LIBRARY})
 

@@ -52,6 +52,30 @@ const std::vector<AppOption>& app_options() {
         {{"--frames", "N", "render N frames; N > 1 reports per-pass medians of frames 2..N",
           [](const char* v, CommandLine& c) { return positive(v, c.frames); }},
          true, false, false},
+        {{"--frame-range", "A-B[:STEP]",
+          "render animation frames A to B (every STEP-th); -o then holds a frame pattern (out.%04d.exr);\n"
+          "a failed frame leaves no file and the others are still rendered (exit status 1)",
+          [](const char* v, CommandLine& c) -> R {
+              FrameRange r;
+              if (auto e = parse_frame_range(v, r)) return e;
+              c.frame_range = r;
+              return std::nullopt;
+          }},
+         true, false, false},
+        {{"--skip-existing", "", "with --frame-range: skip frames whose output file exists (outputs are written\n"
+          "whole or not at all, so a re-queued job resumes)",
+          [](const char*, CommandLine& c) -> R {
+              c.skip_existing = true;
+              return std::nullopt;
+          }},
+         true, false, false},
+        {{"--slurm-array", "", "with --frame-range: render this Slurm array task's contiguous chunk of the range\n"
+          "(from SLURM_ARRAY_TASK_ID, _MIN, _MAX or _COUNT; README \"Render farms\")",
+          [](const char*, CommandLine& c) -> R {
+              c.slurm_array = true;
+              return std::nullopt;
+          }},
+         true, false, false},
         {{"--stats", "FILE", "write per-pass milliseconds and counts as JSON",
           [](const char* v, CommandLine& c) { return file_name(v, c.stats_path); }},
          true, false, false},
@@ -202,6 +226,13 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         if (!c.scene_path.empty())
             return fail("more than one scene file given (" + quote_value(c.scene_path) + ", " + quote_value(a) + ")");
         c.scene_path = a;
+    }
+    if (render) {
+        if ((c.skip_existing || c.slurm_array) && !c.frame_range)
+            return fail(std::string(c.skip_existing ? "--skip-existing" : "--slurm-array") +
+                        ": needs --frame-range A-B");
+        if (c.frame_range && c.frame_range->frames().size() > 1 && !c.stats_path.empty())
+            return fail("--stats: describes one frame; a --frame-range of several prints each frame's time");
     }
     if (!render) {
         if (!c.screenshot.empty() && c.frames == 0) c.frames = 1;

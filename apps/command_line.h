@@ -12,6 +12,7 @@
 #include "core/result.h"
 #include "render/options.h"
 #include "render/settings.h"
+#include "sequence.h"
 
 namespace ff {
 
@@ -29,6 +30,9 @@ struct CommandLine {
     std::string output = "filiform.png";
     std::string stats_path;                 // empty: no stats file
     std::optional<uint32_t> width, height;  // override the scene camera's resolution
+    std::optional<FrameRange> frame_range;  // animation frames to render (output with a frame pattern)
+    bool skip_existing = false;             // frames whose output exists are not rendered again
+    bool slurm_array = false;               // this Slurm array task renders its chunk of the range
     // filiform-view
     bool refine = true;  // a refining frame (supersampled surfaces) after the full one
     // filiform-view's scripted mode (stats_path too: latency and rates as JSON)

@@ -16,10 +16,116 @@
 #include "io/image_io.h"
 #include "render/frame_stats.h"
 #include "render/renderer.h"
+#include "scene/animation.h"
 #include "scene/scene_geometry.h"
+#include "sequence.h"
 #include "vk/context.h"
 
 using namespace ff;
+
+namespace {
+
+bool same_lights(const std::vector<LightDesc>& a, const std::vector<LightDesc>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i].type != b[i].type || a[i].position != b[i].position || a[i].direction != b[i].direction ||
+            a[i].cone_deg != b[i].cone_deg || a[i].color != b[i].color || a[i].intensity != b[i].intensity)
+            return false;
+    return true;
+}
+
+// The files a frame's geometry comes from: the same list means the same geometry (generators do not change).
+std::vector<std::string> geometry_files(const Scene& s) {
+    std::vector<std::string> files;
+    for (const MeshDesc& m : s.meshes) files.push_back(m.file.string());
+    for (const HairDesc& h : s.hair) files.push_back(h.file.string());
+    return files;
+}
+
+// --frame-range: every frame of `frames` rendered and written to `pattern` resolved for it, with a line per
+// frame. Caches follow what changed: the geometry is loaded and uploaded again only when a frame's files differ
+// from the last frame's, the renderer (and with it the shadow buffers) is made again only when the geometry or the
+// lights changed; a camera move only moves the camera. A failed frame is reported, leaves no file, and the others
+// are still rendered. Returns the exit status.
+int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl, const std::vector<int64_t>& frames) {
+    auto say = [&](const std::string& line) {
+        if (!cl.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+    };
+    std::shared_ptr<const GpuScene> gpu;
+    std::vector<std::string> gpu_files;
+    std::unique_ptr<Renderer> renderer;
+    std::vector<LightDesc> renderer_lights;
+    std::vector<int64_t> failed;
+    size_t rendered = 0, skipped = 0;
+    const auto t_all = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < frames.size(); ++i) {
+        const int64_t frame = frames[i];
+        const std::string out = format_frame(cl.output, frame);
+        const std::string tag =
+            "frame " + std::to_string(frame) + " [" + std::to_string(i + 1) + "/" + std::to_string(frames.size()) + "]";
+        if (cl.skip_existing && std::filesystem::exists(out)) {
+            say(tag + ": " + out + " exists, skipped");
+            ++skipped;
+            continue;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        Scene at = scene_at_frame(scene, frame);
+        if (cl.width) at.camera.width = *cl.width;
+        if (cl.height) at.camera.height = *cl.height;
+        auto done = [&]() -> Result<void> {
+            if (std::vector<std::string> files = geometry_files(at); !gpu || files != gpu_files) {
+                renderer.reset();  // the old geometry's buffers go before the new ones are made
+                gpu.reset();
+                FF_TRY(geometry, load_geometry(at, [&](const std::string& s) { say("  " + s); }));
+                FF_TRY(up, upload_scene(ctx, geometry, Renderer::use_ray_query(ctx, cl.settings),
+                                        cl.settings.spatial_order));
+                gpu = std::make_shared<const GpuScene>(std::move(up));
+                gpu_files = std::move(files);
+            }
+            if (!renderer || !same_lights(at.lights, renderer_lights)) {
+                renderer.reset();
+                FF_TRY(r, Renderer::create(ctx, at, gpu, cl.settings));
+                renderer = std::move(r);
+                renderer_lights = at.lights;
+            } else {
+                renderer->set_camera(at.camera);
+            }
+            FF_TRY(image, renderer->render());
+            FF_TRY(staged, stage_frame(out, image));
+            return staged.commit();
+        }();
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!done) {
+            std::fprintf(stderr, "filiform-render: error: %s: %s\n", tag.c_str(), done.error().message.c_str());
+            failed.push_back(frame);
+            gpu.reset();  // a frame's failure may have been its geometry: the next frame loads its own
+            renderer.reset();
+            continue;
+        }
+        ++rendered;
+        char line[64];
+        std::snprintf(line, sizeof line, ": %.2f s -> ", s);
+        say(tag + line + out);
+    }
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+    char summary[160];
+    std::snprintf(summary, sizeof summary, "%zu frame(s) rendered, %zu skipped, %zu failed in %.1f s", rendered,
+                  skipped, failed.size(), total);
+    if (!failed.empty()) {
+        std::string list;
+        for (int64_t f : failed) list += (list.empty() ? "" : ", ") + std::to_string(f);
+        std::fprintf(stderr, "filiform-render: error: %s; failed frame(s): %s\n", summary, list.c_str());
+        return 1;
+    }
+    say(summary);
+    if (ctx.validation_messages() > 0) {
+        std::fprintf(stderr, "filiform-render: %u validation message(s)\n", ctx.validation_messages());
+        return 3;
+    }
+    return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     // Start-up, reported apart from the frames (--stats "startup_ms"): what a one-shot run pays before and around
@@ -50,9 +156,26 @@ int main(int argc, char** argv) {
         return 1;
     };
 
+    // The frames: one (the scene's first) without --frame-range; with --slurm-array, this task's chunk.
+    std::vector<int64_t> sequence;
+    if (cl.frame_range) {
+        sequence = cl.frame_range->frames();
+        if (sequence.size() > 1 && !has_frame_pattern(output))
+            return error({"--output: " + quote_value(output) + " has no frame pattern for a range of " +
+                          std::to_string(sequence.size()) + " frames (e.g. out.%04d.exr)"});
+        if (cl.slurm_array) {
+            auto chunk = slurm_array_chunk(sequence, [](const char* name) { return std::getenv(name); });
+            if (!chunk) return error(chunk.error());
+            sequence = std::move(*chunk);
+            if (!quiet)
+                std::fprintf(stderr, "slurm array task %s: %zu frame(s)%s\n", std::getenv("SLURM_ARRAY_TASK_ID"),
+                             sequence.size(), sequence.empty() ? " (more tasks than frames)" : "");
+        }
+    }
     // Every output is checked before any work, so that a bad --stats path does not cost a render, and is
     // written under a temporary name and moved into place with the others at the end: all outputs or none.
-    if (auto ok = check_frame_path(output); !ok) return error({"--output: " + ok.error().message});
+    const std::string first_output = format_frame(output, sequence.empty() ? 1 : sequence.front());
+    if (auto ok = check_frame_path(first_output); !ok) return error({"--output: " + ok.error().message});
     if (!stats_path.empty()) {
         if (auto ok = check_output_path(stats_path); !ok) return error({"--stats: " + ok.error().message});
         std::error_code ec1, ec2;
@@ -90,6 +213,11 @@ int main(int argc, char** argv) {
                                    height ? std::string("--height") : in_scene + "height");
         if (!ok) return error(ok.error());
     }
+
+    if (cl.frame_range) return render_sequence(**ctx, scene, cl, sequence);
+    const int64_t still_frame = first_frame(scene);
+    scene = scene_at_frame(scene, still_frame);
+    const std::string still_output = format_frame(output, still_frame);
 
     t_step = std::chrono::steady_clock::now();
     auto geometry = load_geometry(scene, [&](const std::string& s) { say("  " + s); });
@@ -169,7 +297,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "filiform-render: warning: %llu fragment(s) dropped: a single image row exceeds the "
                          "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
     }
-    auto staged_image = stage_frame(output, *image);
+    auto staged_image = stage_frame(still_output, *image);
     if (!staged_image) return error(staged_image.error());
     std::optional<StagedFile> staged_stats;
     if (!stats_path.empty()) {
@@ -182,10 +310,10 @@ int main(int argc, char** argv) {
     if (staged_stats) {
         if (auto ok = staged_stats->commit(); !ok) {
             std::error_code ec;
-            std::filesystem::remove(output, ec);
+            std::filesystem::remove(still_output, ec);
             return error(ok.error());
         }
     }
-    say("wrote " + output);
+    say("wrote " + still_output);
     return (*ctx)->validation_messages() > 0 ? 3 : 0;
 }

@@ -253,6 +253,8 @@ fs::path read_file_path(Object& obj, std::initializer_list<std::string_view> ext
     std::string path = obj.path("file");
     std::string s = read_string(obj.ctx(), *obj.get("file"), path);
     if (s.empty()) obj.ctx().error(path, "expected a file name, got an empty string");
+    if (std::string problem = frame_pattern_problem(s); !problem.empty())
+        obj.ctx().error(path, problem + ", got " + quote_value(s));
     fs::path p(s);
     if (!has_extension(p, exts)) obj.ctx().error(path, "expected " + std::string(what) + ", got " + quote_value(s));
     // Relative to the scene file's folder, so a scene renders the same from any working directory.
@@ -262,6 +264,55 @@ fs::path read_file_path(Object& obj, std::initializer_list<std::string_view> ext
 void read_placement(Object& obj, Placement& out) {
     obj.number("scale", out.scale, positive);
     obj.vec<3>("translate", out.translate);
+}
+
+// A key's "frame": required, an integer in [0, max_frame].
+int64_t read_frame_number(Object& key) {
+    const json* f = key.get("frame");
+    if (!f) key.ctx().error(key.path(), "expected a \"frame\" key");
+    return read_uint(key.ctx(), *f, key.path("frame"), 0, uint32_t(max_frame));
+}
+
+// Keys in frame order; two keys of one frame are an error naming the second.
+template <class Key>
+void sort_keys(Object& owner, std::vector<Key>& keys) {
+    std::vector<size_t> order(keys.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return keys[a].frame < keys[b].frame; });
+    for (size_t i = 1; i < order.size(); ++i)
+        if (keys[order[i]].frame == keys[order[i - 1]].frame)
+            owner.ctx().error(index_path(owner.path("keys"), order[i]) + ".frame",
+                              "frame " + std::to_string(keys[order[i]].frame) + " has two keys");
+    std::vector<Key> sorted;
+    for (size_t i : order) sorted.push_back(keys[i]);
+    keys = std::move(sorted);
+}
+
+void read_camera_animation(Object& obj, Scene& s) {
+    if (obj.has("keys") && obj.has("turntable"))
+        obj.ctx().error(obj.path(), "has both \"keys\" and \"turntable\" (expected one of them)");
+    for_each_entry(obj, "keys", [&](Object& k, size_t) {
+        CameraKey key;
+        key.frame = read_frame_number(k);
+        if (auto* v = k.get("eye")) key.eye = read_vec<3>(k.ctx(), *v, k.path("eye"), any_number);
+        if (auto* v = k.get("target")) key.target = read_vec<3>(k.ctx(), *v, k.path("target"), any_number);
+        if (auto* v = k.get("up")) key.up = read_direction(k.ctx(), *v, k.path("up"));
+        k.number("fov_y", key.fov_y_deg, Range{0.0, 180.0, true, true});
+        if ((key.eye ? *key.eye : s.camera.eye) == (key.target ? *key.target : s.camera.target))
+            k.ctx().error(k.path(), "the key's eye and target are the same point");
+        s.camera_keys.push_back(key);
+    });
+    sort_keys(obj, s.camera_keys);
+    if (auto* t = obj.get("turntable")) {
+        Object to(obj.ctx(), *t, obj.path("turntable"));
+        Turntable tt;
+        to.integer("frames", tt.frames, 1, 1000000);
+        to.direction("axis", tt.axis);
+        if (auto* c = to.get("center")) tt.center = read_vec<3>(to.ctx(), *c, to.path("center"), any_number);
+        if (auto* f = to.get("first_frame")) tt.first_frame = read_uint(to.ctx(), *f, to.path("first_frame"), 0, uint32_t(max_frame));
+        to.finish();
+        s.turntable = tt;
+    }
 }
 
 CameraDesc read_camera(Object& obj) {
@@ -306,6 +357,21 @@ LightDesc read_light(Object& obj) {
     obj.direction("direction", l.direction);
     obj.color("color", l.color);
     obj.number("intensity", l.intensity, non_negative);
+    const bool spot = l.type == LightType::spot;
+    for_each_entry(obj, "keys", [&](Object& k, size_t) {
+        LightKey key;
+        key.frame = read_frame_number(k);
+        if (auto* v = k.get("direction")) key.direction = read_direction(k.ctx(), *v, k.path("direction"));
+        if (spot) {
+            if (auto* v = k.get("position")) key.position = read_vec<3>(k.ctx(), *v, k.path("position"), any_number);
+        } else {
+            k.not_applicable("position", "does not apply to a directional light");
+        }
+        if (auto* v = k.get("color")) key.color = read_vec<3>(k.ctx(), *v, k.path("color"), non_negative);
+        k.number("intensity", key.intensity, non_negative);
+        l.keys.push_back(key);
+    });
+    sort_keys(obj, l.keys);
     return l;
 }
 
@@ -451,6 +517,7 @@ Scene read_scene(Object& root) {
     if (auto* cam = root.get("camera")) {
         Object co(root.ctx(), *cam, "camera");
         s.camera = read_camera(co);
+        read_camera_animation(co, s);
         co.finish();
     }
     if (auto* bg = root.get("background")) {

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "core/result.h"
+#include "scene/animation.h"
 
 namespace ff {
 
@@ -33,6 +34,7 @@ struct LightDesc {
     float cone_deg = 30.0f;                  // spot: half angle, hard edge
     glm::vec3 color{1.0f};
     float intensity = 1.0f;                  // L = color * intensity, no falloff
+    std::vector<LightKey> keys;              // animation (scene/animation.h), sorted by frame
 };
 
 struct Placement {
@@ -115,6 +117,8 @@ struct HairDesc {
 struct Scene {
     std::filesystem::path source;  // the scene file, empty for the built-in default scene
     CameraDesc camera;
+    std::vector<CameraKey> camera_keys;  // animation (scene/animation.h): keyframes sorted by frame,
+    std::optional<Turntable> turntable;  // or a turntable, or neither
     glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
     glm::vec3 ambient{0.05f};
     std::vector<LightDesc> lights;

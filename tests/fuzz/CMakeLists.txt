@@ -30,6 +30,7 @@ set(FF_FUZZ_LINK_FLAGS -fsanitize=fuzzer,address,undefined)
 
 set(FF_SRC ${CMAKE_SOURCE_DIR}/engine)
 add_library(ff_fuzz_engine STATIC
+  ${FF_SRC}/scene/animation.cpp
   ${FF_SRC}/scene/generators.cpp
   ${FF_SRC}/scene/gltf_loader.cpp
   ${FF_SRC}/scene/hair_file.cpp
@@ -66,5 +67,6 @@ foreach(target fuzz_hair fuzz_tfx fuzz_scene fuzz_gltf fuzz_options)
 endforeach()
 
 # The apps' option parser (apps/command_line.cpp) and the settings' table (engine/render/options.cpp): no device.
-target_sources(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps/command_line.cpp ${FF_SRC}/render/options.cpp)
+target_sources(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps/command_line.cpp ${CMAKE_SOURCE_DIR}/apps/sequence.cpp
+               ${FF_SRC}/render/options.cpp)
 target_include_directories(fuzz_options PRIVATE ${CMAKE_SOURCE_DIR}/apps ${CMAKE_SOURCE_DIR}/shaders/include)
