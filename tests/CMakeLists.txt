@@ -30,8 +30,9 @@ gtest_discover_tests(test_gpu PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_
 # Command-line tests: bad input through the real binary (exit status, one error line, no file).
 file(GLOB FF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(FF_CLI_TESTS)
-  # The viewer's control table (tests/cli/test_controls.cpp) is built in, with Dear ImGui for its panel rows.
-  add_executable(test_cli ${FF_CLI_TESTS} ${CMAKE_SOURCE_DIR}/apps/view/controls.cpp)
+  # The viewer's control table (tests/cli/test_controls.cpp, with Dear ImGui for its panel rows) and the frame
+  # ranges' split over Slurm arrays (test_sequence.cpp) are built in.
+  add_executable(test_cli ${FF_CLI_TESTS} ${CMAKE_SOURCE_DIR}/apps/view/controls.cpp ${CMAKE_SOURCE_DIR}/apps/sequence.cpp)
   target_include_directories(test_cli PRIVATE ${CMAKE_SOURCE_DIR}/apps ${IMGUI_INCLUDE_DIR})
   target_link_libraries(test_cli PRIVATE ff_engine ff_test_support GTest::gtest_main ${IMGUI_LIBRARY} ${STB_LIBRARY})
   add_dependencies(test_cli filiform-render filiform-export)
