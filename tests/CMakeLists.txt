@@ -40,6 +40,11 @@ if(FF_CLI_TESTS)
   gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${FF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endif()
 
+# A real Slurm job array on this machine (tests/slurm/slurm_array.sh): munged, slurmctld and slurmd from a generated
+# configuration, 4 tasks of tools/render-array.sbatch over 12 frames, each output equal to the frame rendered alone.
+add_test(NAME SlurmArray COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_array.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(SlurmArray PROPERTIES ENVIRONMENT "FF_VALIDATION=1" TIMEOUT 400 FAIL_REGULAR_EXPRESSION "FAIL:")
+
 # Smoke configuration of the speed-against-accuracy bench (tools/bench_methods.py): a 64x48 scene, a few
 # methods, a 16-spp reference; checks the CSV's columns and that the reference converges. Seconds.
 add_test(NAME BenchSmoke
