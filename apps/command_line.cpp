@@ -1,6 +1,8 @@
 #include "command_line.h"
 
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
 #include "core/text.h"
@@ -73,6 +75,13 @@ const std::vector<AppOption>& app_options() {
           "(from SLURM_ARRAY_TASK_ID, _MIN, _MAX or _COUNT; README \"Render farms\")",
           [](const char*, CommandLine& c) -> R {
               c.slurm_array = true;
+              return std::nullopt;
+          }},
+         true, false, false},
+        {{"--deep", "", "write -o (.exr) as an OpenEXR deep image: per pixel the strand fragments front to back,\n"
+          "the hairless surface and the background (Z, ZBack, premultiplied RGBA), for deep compositing",
+          [](const char*, CommandLine& c) -> R {
+              c.deep = true;
               return std::nullopt;
           }},
          true, false, false},
@@ -231,6 +240,9 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         if ((c.skip_existing || c.slurm_array) && !c.frame_range)
             return fail(std::string(c.skip_existing ? "--skip-existing" : "--slurm-array") +
                         ": needs --frame-range A-B");
+        std::string ext = std::filesystem::path(c.output).extension().string();
+        for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));
+        if (c.deep && ext != ".exr") return fail("--deep: writes an OpenEXR deep image: -o must end in .exr");
         if (c.frame_range && c.frame_range->frames().size() > 1 && !c.stats_path.empty())
             return fail("--stats: describes one frame; a --frame-range of several prints each frame's time");
     }

@@ -33,6 +33,7 @@ struct CommandLine {
     std::optional<FrameRange> frame_range;  // animation frames to render (output with a frame pattern)
     bool skip_existing = false;             // frames whose output exists are not rendered again
     bool slurm_array = false;               // this Slurm array task renders its chunk of the range
+    bool deep = false;                      // -o is an OpenEXR deep image (io/deep_image.h)
     // filiform-view
     bool refine = true;  // a refining frame (supersampled surfaces) after the full one
     // filiform-view's scripted mode (stats_path too: latency and rates as JSON)

@@ -90,6 +90,11 @@ int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl,
             } else {
                 renderer->set_camera(at.camera);
             }
+            if (cl.deep) {
+                FF_TRY(deep, renderer->render_deep());
+                FF_TRY(staged, stage_deep(out, deep));
+                return staged.commit();
+            }
             FF_TRY(image, renderer->render());
             FF_TRY(staged, stage_frame(out, image));
             return staged.commit();
@@ -297,7 +302,13 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "filiform-render: warning: %llu fragment(s) dropped: a single image row exceeds the "
                          "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
     }
-    auto staged_image = stage_frame(still_output, *image);
+    auto staged_image = [&]() -> Result<StagedFile> {
+        if (!cl.deep) return stage_frame(still_output, *image);
+        FF_TRY(deep, (*renderer)->render_deep());
+        say("  deep: " + std::to_string(deep.samples.size()) + " samples (" +
+            std::to_string(deep.samples.size() * 24 >> 20) + " MiB of RGBA, Z, ZBack)");
+        return stage_deep(still_output, deep);
+    }();
     if (!staged_image) return error(staged_image.error());
     std::optional<StagedFile> staged_stats;
     if (!stats_path.empty()) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+
+#include <glm/gtc/packing.hpp>
 
 #include "render/frame_constants.h"
 #include "render/options.h"
@@ -347,6 +350,94 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     }
     if (stats) *stats = collect_stats(times, vis, t0);
     return img;
+}
+
+Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat) {
+    if (settings_.visibility != Visibility::lists || settings_.method != Method::blend)
+        return fail("--deep: needs the per-pixel fragment lists (--visibility lists, --method blend)");
+    // The flat frame first: it settles the bands (a pool overflow splits the frame finer) and leaves the surface
+    // layer; then each band's lists are built again and read back.
+    FF_TRY(image, render(stats));
+    if (flat) *flat = image;
+    const uint32_t w = scene_.camera.width, h = scene_.camera.height;
+    const size_t n = size_t(w) * h;
+    std::vector<glm::vec4> surface(n);
+    std::vector<float> surface_depth(n);
+    vk::download(*ctx_, surface_color_, surface.data(), n * sizeof(glm::vec4));
+    vk::download(*ctx_, surface_depth_, surface_depth.data(), n * sizeof(float));
+    const glm::vec4 bg = scene_.background;
+    const uint32_t k = settings_.max_per_pixel;
+
+    DeepImage deep;
+    deep.width = w;
+    deep.height = h;
+    deep.first.reserve(n + 1);
+    std::vector<uint32_t> heads;
+    std::vector<gpu::GpuFragment> nodes;
+    struct Frag {
+        float depth;
+        glm::vec4 ia;  // intensity, coverage A
+    };
+    std::vector<Frag> frags;
+    const DrawList* list = hair_list();
+    for (uint32_t b = 0; b < bands_; ++b) {
+        const uint32_t y0 = uint32_t(uint64_t(b) * h / bands_), y1 = uint32_t(uint64_t(b + 1) * h / bands_);
+        if (y0 == y1) continue;
+        size_t stored = 0;
+        if (list) {
+            PassTimes times;
+            if (!run_steps({{"strands", [this, y0, y1, b](VkCommandBuffer cmd) {
+                                 strands_.record_band(cmd, frame_, *gpu_, hair_list(), surface_depth_, y0, y1, b,
+                                                      hair_method());
+                             }}},
+                           times))
+                return fail("the frame was cancelled");
+            const auto* counters = static_cast<const uint32_t*>(strands_.stats.mapped);
+            stored = std::min<size_t>(counters[b * FF_STAT_COUNT + FF_STAT_FRAGMENTS], strands_.capacity);
+            heads.resize(size_t(y1 - y0) * w);
+            vk::download(*ctx_, strands_.heads, heads.data(), heads.size() * 4, VkDeviceSize(y0) * w * 4);
+            nodes.resize(stored);
+            if (stored) vk::download(*ctx_, strands_.nodes, nodes.data(), stored * sizeof(gpu::GpuFragment));
+        }
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = 0; x < w; ++x) {
+                const size_t pix = size_t(y) * w + x;
+                frags.clear();
+                if (list)
+                    for (uint32_t node = heads[size_t(y - y0) * w + x]; node != FF_NIL && node < stored &&
+                                                                          frags.size() < stored;
+                         node = nodes[node].next) {
+                        const gpu::GpuFragment& f = nodes[node];
+                        frags.push_back({f.depth, glm::vec4(glm::unpackHalf2x16(f.rg), glm::unpackHalf2x16(f.ba))});
+                    }
+                std::stable_sort(frags.begin(), frags.end(), [](const Frag& a, const Frag& c) { return a.depth < c.depth; });
+                for (size_t i = 0; i < std::min<size_t>(frags.size(), k); ++i) {
+                    const Frag& f = frags[i];
+                    deep.samples.push_back({f.depth, f.depth, glm::vec4(glm::vec3(f.ia) * f.ia.w, f.ia.w)});
+                }
+                if (frags.size() > k) {  // the tail, merged as resolve.comp merges it
+                    float t = 1.0f, wsum = 0.0f;
+                    glm::vec3 c(0.0f);
+                    for (size_t i = k; i < frags.size(); ++i) {
+                        t *= 1.0f - frags[i].ia.w;
+                        c += frags[i].ia.w * glm::vec3(frags[i].ia);
+                        wsum += frags[i].ia.w;
+                    }
+                    if (wsum > 0.0f)
+                        deep.samples.push_back({frags[k].depth, frags.back().depth,
+                                                glm::vec4(c / wsum * (1.0f - t), 1.0f - t)});
+                }
+                const glm::vec4 p = surface[pix];
+                if (p != glm::vec4(0.0f))
+                    deep.samples.push_back({surface_depth[pix], surface_depth[pix], p});
+                if (bg.a > 0.0f) {
+                    const float far = std::numeric_limits<float>::max();
+                    deep.samples.push_back({far, far, glm::vec4(glm::vec3(bg) * bg.a, bg.a)});
+                }
+                deep.first.push_back(uint32_t(deep.samples.size()));
+            }
+    }
+    return deep;
 }
 
 FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityReport& vis,

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 
+#include "io/deep_image.h"
 #include "io/image_io.h"
 #include "render/resolve_pass.h"
 #include "render/shadow_pass.h"
@@ -44,6 +45,12 @@ public:
     Result<FrameImage> render(FrameStats* stats = nullptr,
                               const std::function<void(uint32_t, uint32_t)>& progress = {},
                               const std::function<bool(const char*)>& proceed = {});
+
+    // The frame as a deep image (io/deep_image.h): each pixel's strand fragments front to back (the nearest
+    // max_per_pixel of them, then the farther ones merged into one sample as the blend does), the hairless
+    // surface, the background. Needs the per-pixel lists: Visibility::lists and Method::blend. `flat` (if given)
+    // gets the flat frame of the same fragments, which the deep image flattens to.
+    Result<DeepImage> render_deep(FrameStats* stats = nullptr, FrameImage* flat = nullptr);
 
     // Moves the camera (same image size). Lights and shadow buffers are unaffected.
     void set_camera(const CameraDesc& camera);
