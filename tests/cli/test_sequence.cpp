@@ -4,6 +4,8 @@
 // contiguous, ordered chunks that cover it once.
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 
 #include "cli_support.h"
 
+#include "io/deep_image.h"
 #include "io/image_io.h"
 #include "scene/hair_file.h"
 #include "sequence.h"
@@ -52,7 +55,7 @@ protected:
         for (int k = 0; k < 30; ++k) {
             const float x = -0.4f + 0.025f * float(k), lean = 0.05f * float(frame);
             for (int p = 0; p <= 4; ++p)
-                h.strands.points.push_back({x + lean * float(p) / 4.0f, -0.2f + 0.1f * float(p), 0.1f});
+                h.strands.points.push_back({x + lean * float(p) / 4.0f, -0.2f + 0.1f * float(p), 0.1f + 0.02f * float(k % 5)});
             h.strands.first.push_back(uint32_t(h.strands.points.size()));
         }
         char name[32];
@@ -210,6 +213,59 @@ TEST(FrameRangeOption, Forms) {
     EXPECT_EQ(r.frames(), (std::vector<int64_t>{1, 5, 9}));
     for (const char* bad : {"", "-3", "1-", "a-b", "5-2", "1-2:0", "1-2:x", "0-99999999", "1-2-3"})
         EXPECT_TRUE(parse_frame_range(bad, r)) << bad;
+}
+
+}  // namespace
+}  // namespace ff
+
+namespace ff {
+namespace {
+
+// --deep: the deep EXR holds, per pixel, samples sorted front to back with finite Z <= ZBack and alpha in [0, 1]:
+// at most max-per-pixel strand fragments plus one merged tail, the hairless surface and the background; flattened
+// (our own "over" and OpenImageIO's deep flatten) it is the flat EXR of the same frame to 1e-3.
+TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
+    ASSERT_EQ(render("--frame-range 1 --max-per-pixel 2 --lod off -o flat.exr -q").status, 0);
+    Run deep = render("--frame-range 1 --max-per-pixel 2 --lod off --deep -o deep.exr -q");
+    ASSERT_EQ(deep.status, 0) << deep.err;
+    auto d = read_deep(dir_ / "deep.exr");
+    ASSERT_TRUE(d.has_value()) << d.error().message;
+    FrameImage flat = frame("flat.exr");
+    ASSERT_EQ(d->pixel_count(), flat.rgba.size());
+    size_t most = 0, with_hair = 0;
+    for (size_t p = 0; p < d->pixel_count(); ++p) {
+        const uint32_t n = d->first[p + 1] - d->first[p];
+        most = std::max<size_t>(most, n);
+        with_hair += n > 2;
+        for (uint32_t s = d->first[p]; s < d->first[p + 1]; ++s) {
+            const DeepSample& x = d->samples[s];
+            ASSERT_TRUE(std::isfinite(x.z) && std::isfinite(x.zback) && x.z <= x.zback) << "pixel " << p;
+            ASSERT_TRUE(x.rgba.a >= 0.0f && x.rgba.a <= 1.0f) << "pixel " << p;
+            for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(x.rgba[c]));
+            if (s > d->first[p]) ASSERT_LE(d->samples[s - 1].z, x.z) << "pixel " << p << " not sorted";
+        }
+    }
+    EXPECT_GT(with_hair, 50u) << "pixels with strand samples";
+    EXPECT_LE(most, 2u + 1u + 2u);  // fragments, the merged tail, surface, background
+    EXPECT_EQ(most, 5u) << "no pixel had more fragments than the limit: the tail is not exercised";
+    FrameImage ours = flatten(*d);
+    float worst = 0.0f;
+    for (size_t p = 0; p < flat.rgba.size(); ++p)
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(ours.rgba[p][c] - flat.rgba[p][c]));
+    EXPECT_LT(worst, 1e-3f);
+    if (std::system("command -v oiiotool >/dev/null 2>&1") == 0) {
+        const std::string cmd = "cd " + quoted(dir_) + " && oiiotool deep.exr --flatten --ch R,G,B,A -o oiio.exr";
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+        FrameImage theirs = frame("oiio.exr");
+        ASSERT_EQ(theirs.rgba.size(), flat.rgba.size());
+        float worst_oiio = 0.0f;
+        for (size_t p = 0; p < flat.rgba.size(); ++p)
+            for (int c = 0; c < 4; ++c) worst_oiio = std::max(worst_oiio, std::abs(theirs.rgba[p][c] - flat.rgba[p][c]));
+        EXPECT_LT(worst_oiio, 1e-3f);
+    }
+    Run png = render("--frame-range 2 --deep -o deep.png -q");
+    EXPECT_EQ(png.status, 2);
+    EXPECT_NE(png.err.find("--deep: writes an OpenEXR deep image: -o must end in .exr"), std::string::npos) << png.err;
 }
 
 }  // namespace
