@@ -34,25 +34,31 @@ bool same_lights(const std::vector<LightDesc>& a, const std::vector<LightDesc>& 
     return true;
 }
 
-// The files a frame's geometry comes from: the same list means the same geometry (generators do not change).
-std::vector<std::string> geometry_files(const Scene& s) {
+// The files a frame's meshes and strands come from: the same lists mean the same geometry (generators do not
+// change from frame to frame).
+std::vector<std::string> mesh_files(const Scene& s) {
     std::vector<std::string> files;
     for (const MeshDesc& m : s.meshes) files.push_back(m.file.string());
+    return files;
+}
+std::vector<std::string> hair_files(const Scene& s) {
+    std::vector<std::string> files;
     for (const HairDesc& h : s.hair) files.push_back(h.file.string());
     return files;
 }
 
 // --frame-range: every frame of `frames` rendered and written to `pattern` resolved for it, with a line per
 // frame. Caches follow what changed: the geometry is loaded and uploaded again only when a frame's files differ
-// from the last frame's, the renderer (and with it the shadow buffers) is made again only when the geometry or the
-// lights changed; a camera move only moves the camera. A failed frame is reported, leaves no file, and the others
-// are still rendered. Returns the exit status.
+// from the last frame's (the meshes' buffers, BVH and acceleration structures kept when only strand files
+// changed), the renderer (and with it the shadow buffers) is made again only when the geometry or the lights
+// changed; a camera move only moves the camera. A failed frame is reported, leaves no file, and the others are
+// still rendered. Returns the exit status.
 int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl, const std::vector<int64_t>& frames) {
     auto say = [&](const std::string& line) {
         if (!cl.quiet) std::fprintf(stderr, "%s\n", line.c_str());
     };
-    std::shared_ptr<const GpuScene> gpu;
-    std::vector<std::string> gpu_files;
+    std::shared_ptr<GpuScene> gpu;  // shared with the renderer, which is dropped before the scene changes
+    std::vector<std::string> gpu_meshes, gpu_hair;
     std::unique_ptr<Renderer> renderer;
     std::vector<LightDesc> renderer_lights;
     std::vector<int64_t> failed;
@@ -72,21 +78,28 @@ int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl,
         Scene at = scene_at_frame(scene, frame);
         if (cl.width) at.camera.width = *cl.width;
         if (cl.height) at.camera.height = *cl.height;
+        std::string made;  // what this frame made again, for its line
         auto done = [&]() -> Result<void> {
-            if (std::vector<std::string> files = geometry_files(at); !gpu || files != gpu_files) {
-                renderer.reset();  // the old geometry's buffers go before the new ones are made
-                gpu.reset();
+            std::vector<std::string> meshes = mesh_files(at), hair = hair_files(at);
+            if (!gpu || meshes != gpu_meshes || hair != gpu_hair) {
+                renderer.reset();
+                // The old strands' buffers go before the new ones are made; the meshes' stay if they are the same.
+                const bool keep_meshes = gpu && meshes == gpu_meshes;
+                if (!keep_meshes) gpu.reset();
                 FF_TRY(geometry, load_geometry(at, [&](const std::string& s) { say("  " + s); }));
                 FF_TRY(up, upload_scene(ctx, geometry, Renderer::use_ray_query(ctx, cl.settings),
-                                        cl.settings.spatial_order));
-                gpu = std::make_shared<const GpuScene>(std::move(up));
-                gpu_files = std::move(files);
+                                        cl.settings.spatial_order, keep_meshes ? gpu.get() : nullptr));
+                gpu = std::make_shared<GpuScene>(std::move(up));
+                made = keep_meshes ? "strands" : "geometry";
+                gpu_meshes = std::move(meshes);
+                gpu_hair = std::move(hair);
             }
             if (!renderer || !same_lights(at.lights, renderer_lights)) {
                 renderer.reset();
                 FF_TRY(r, Renderer::create(ctx, at, gpu, cl.settings));
                 renderer = std::move(r);
                 renderer_lights = at.lights;
+                made += made.empty() ? "shadow buffers" : ", shadow buffers";
             } else {
                 renderer->set_camera(at.camera);
             }
@@ -109,8 +122,8 @@ int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl,
         }
         ++rendered;
         char line[64];
-        std::snprintf(line, sizeof line, ": %.2f s -> ", s);
-        say(tag + line + out);
+        std::snprintf(line, sizeof line, ": %.2f s", s);
+        say(tag + line + (made.empty() ? "" : " (new " + made + ")") + " -> " + out);
     }
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
     char summary[160];

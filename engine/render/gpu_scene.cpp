@@ -98,82 +98,8 @@ static Result<void> check_hair_budget(const vk::Context& ctx, const SceneGeometr
                 largest + ")");
 }
 
-Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query, bool spatial_order) {
-    if (auto ok = check_hair_budget(ctx, geo); !ok) return std::unexpected(ok.error());
-    GpuScene s;
-    s.bounds = geo.bounds;
-
-    // Triangles, flattened in mesh order; mesh m's triangles start at mesh_first[m].
-    std::vector<glm::vec4> pos, nrm;
-    std::vector<glm::vec3> soup;
-    std::vector<gpu::GpuMeshMaterial> mats;
-    std::vector<uint32_t> mesh_first;
-    for (size_t m = 0; m < geo.meshes.size(); ++m) {
-        const Mesh& mesh = geo.meshes[m];
-        mesh_first.push_back(uint32_t(pos.size() / 3));
-        mats.push_back({glm::vec4(mesh.color, 1.0f)});
-        for (size_t i = 0; i < mesh.indices.size(); ++i) {
-            uint32_t v = mesh.indices[i];
-            pos.emplace_back(mesh.positions[v], i % 3 == 0 ? float(m) : 0.0f);
-            nrm.emplace_back(mesh.normals[v], 0.0f);
-            soup.push_back(mesh.positions[v]);
-        }
-    }
-    s.triangle_count = uint32_t(pos.size() / 3);
-    constexpr VkBufferUsageFlags as_input = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
-    FF_TRY(tri_pos, vk::upload_new(ctx, std::span<const glm::vec4>(pos), as_input, "triangle positions"));
-    FF_TRY(tri_nrm, vk::upload_new(ctx, std::span<const glm::vec4>(nrm), 0, "triangle normals"));
-    FF_TRY(mm, vk::upload_new(ctx, std::span<const gpu::GpuMeshMaterial>(mats), 0, "mesh materials"));
-    s.tri_pos = std::move(tri_pos);
-    s.tri_nrm = std::move(tri_nrm);
-    s.mesh_materials = std::move(mm);
-
-    auto t0 = std::chrono::steady_clock::now();
-    Bvh bvh = build_bvh(soup);
-    s.bvh_build_ms = ms_since(t0);
-    FF_TRY(nodes, vk::upload_new(ctx, std::span<const gpu::GpuBvhNode>(bvh.nodes), 0, "BVH nodes"));
-    FF_TRY(prims, vk::upload_new(ctx, std::span<const uint32_t>(bvh.prims), 0, "BVH primitives"));
-    s.bvh_nodes = std::move(nodes);
-    s.bvh_prims = std::move(prims);
-
-    if (build_ray_query && ctx.has_ray_query) {
-        t0 = std::chrono::steady_clock::now();
-        std::vector<VkAccelerationStructureInstanceKHR> instances;
-        for (size_t m = 0; m < geo.meshes.size(); ++m) {
-            uint32_t count = uint32_t(geo.meshes[m].triangle_count());
-            if (count == 0) continue;
-            VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-            g.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-            g.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;
-            auto& tri = g.geometry.triangles;
-            tri.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR;
-            tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
-            tri.vertexData.deviceAddress = s.tri_pos.address + VkDeviceAddress(mesh_first[m]) * 3 * sizeof(glm::vec4);
-            tri.vertexStride = sizeof(glm::vec4);
-            tri.maxVertex = count * 3 - 1;
-            tri.indexType = VK_INDEX_TYPE_NONE_KHR;
-            FF_TRY(blas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, g, count));
-            VkAccelerationStructureInstanceKHR inst{};
-            inst.transform.matrix[0][0] = inst.transform.matrix[1][1] = inst.transform.matrix[2][2] = 1.0f;
-            inst.instanceCustomIndex = mesh_first[m];  // global id = custom index + primitive index
-            inst.mask = 0xff;
-            inst.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR | VK_GEOMETRY_INSTANCE_FORCE_OPAQUE_BIT_KHR;
-            inst.accelerationStructureReference = blas.address;
-            instances.push_back(inst);
-            s.blas.push_back(std::move(blas));
-        }
-        FF_TRY(ibuf, vk::upload_new(ctx, std::span<const VkAccelerationStructureInstanceKHR>(instances), as_input,
-                                    "TLAS instances"));
-        VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-        g.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
-        g.geometry.instances.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR;
-        g.geometry.instances.data.deviceAddress = ibuf.address;
-        FF_TRY(tlas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, g, uint32_t(instances.size())));
-        s.tlas = std::move(tlas);
-        s.has_tlas = true;
-        s.accel_build_ms = ms_since(t0);
-    }
-
+// The strands' part of upload_scene, into `s` (whose meshes are done).
+static Result<GpuScene> upload_strands(vk::Context& ctx, const SceneGeometry& geo, bool spatial_order, GpuScene s) {
     // Strands: points (xyz + diameter), colours (Kd + opacity), segments, per-strand material.
     const StrandSet& st = geo.strands;
     std::vector<glm::vec4> points(st.point_count()), colors(st.point_count());
@@ -246,13 +172,111 @@ Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool b
     s.segments = std::move(sb);
     s.strand_material = std::move(smb);
     s.hair_materials = std::move(hmb);
-    s.cpu_triangles = std::move(soup);
     s.cpu_segments = segs;
     s.cpu_points = points;
     s.point_count = uint32_t(points.size());
     s.segment_count = uint32_t(segs.size());
     s.strand_count = uint32_t(st.strand_count());
     return s;
+}
+
+Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geo, bool build_ray_query, bool spatial_order,
+                              GpuScene* reuse_meshes) {
+    if (auto ok = check_hair_budget(ctx, geo); !ok) return std::unexpected(ok.error());
+    GpuScene s;
+    s.bounds = geo.bounds;
+    if (reuse_meshes && (!build_ray_query || !ctx.has_ray_query || reuse_meshes->has_tlas)) {
+        // The same meshes as the scene before (a sequence whose strands change): their buffers, BVH and
+        // acceleration structures are taken over, not built again.
+        GpuScene& r = *reuse_meshes;
+        s.tri_pos = std::move(r.tri_pos);
+        s.tri_nrm = std::move(r.tri_nrm);
+        s.mesh_materials = std::move(r.mesh_materials);
+        s.bvh_nodes = std::move(r.bvh_nodes);
+        s.bvh_prims = std::move(r.bvh_prims);
+        s.triangle_count = r.triangle_count;
+        s.blas = std::move(r.blas);
+        s.tlas = std::move(r.tlas);
+        s.has_tlas = r.has_tlas;
+        s.cpu_triangles = std::move(r.cpu_triangles);
+        r.triangle_count = 0;
+        r.has_tlas = false;
+        return upload_strands(ctx, geo, spatial_order, std::move(s));
+    }
+
+    // Triangles, flattened in mesh order; mesh m's triangles start at mesh_first[m].
+    std::vector<glm::vec4> pos, nrm;
+    std::vector<glm::vec3> soup;
+    std::vector<gpu::GpuMeshMaterial> mats;
+    std::vector<uint32_t> mesh_first;
+    for (size_t m = 0; m < geo.meshes.size(); ++m) {
+        const Mesh& mesh = geo.meshes[m];
+        mesh_first.push_back(uint32_t(pos.size() / 3));
+        mats.push_back({glm::vec4(mesh.color, 1.0f)});
+        for (size_t i = 0; i < mesh.indices.size(); ++i) {
+            uint32_t v = mesh.indices[i];
+            pos.emplace_back(mesh.positions[v], i % 3 == 0 ? float(m) : 0.0f);
+            nrm.emplace_back(mesh.normals[v], 0.0f);
+            soup.push_back(mesh.positions[v]);
+        }
+    }
+    s.triangle_count = uint32_t(pos.size() / 3);
+    constexpr VkBufferUsageFlags as_input = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
+    FF_TRY(tri_pos, vk::upload_new(ctx, std::span<const glm::vec4>(pos), as_input, "triangle positions"));
+    FF_TRY(tri_nrm, vk::upload_new(ctx, std::span<const glm::vec4>(nrm), 0, "triangle normals"));
+    FF_TRY(mm, vk::upload_new(ctx, std::span<const gpu::GpuMeshMaterial>(mats), 0, "mesh materials"));
+    s.tri_pos = std::move(tri_pos);
+    s.tri_nrm = std::move(tri_nrm);
+    s.mesh_materials = std::move(mm);
+
+    auto t0 = std::chrono::steady_clock::now();
+    Bvh bvh = build_bvh(soup);
+    s.bvh_build_ms = ms_since(t0);
+    FF_TRY(nodes, vk::upload_new(ctx, std::span<const gpu::GpuBvhNode>(bvh.nodes), 0, "BVH nodes"));
+    FF_TRY(prims, vk::upload_new(ctx, std::span<const uint32_t>(bvh.prims), 0, "BVH primitives"));
+    s.bvh_nodes = std::move(nodes);
+    s.bvh_prims = std::move(prims);
+
+    if (build_ray_query && ctx.has_ray_query) {
+        t0 = std::chrono::steady_clock::now();
+        std::vector<VkAccelerationStructureInstanceKHR> instances;
+        for (size_t m = 0; m < geo.meshes.size(); ++m) {
+            uint32_t count = uint32_t(geo.meshes[m].triangle_count());
+            if (count == 0) continue;
+            VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+            g.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
+            g.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;
+            auto& tri = g.geometry.triangles;
+            tri.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR;
+            tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
+            tri.vertexData.deviceAddress = s.tri_pos.address + VkDeviceAddress(mesh_first[m]) * 3 * sizeof(glm::vec4);
+            tri.vertexStride = sizeof(glm::vec4);
+            tri.maxVertex = count * 3 - 1;
+            tri.indexType = VK_INDEX_TYPE_NONE_KHR;
+            FF_TRY(blas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, g, count));
+            VkAccelerationStructureInstanceKHR inst{};
+            inst.transform.matrix[0][0] = inst.transform.matrix[1][1] = inst.transform.matrix[2][2] = 1.0f;
+            inst.instanceCustomIndex = mesh_first[m];  // global id = custom index + primitive index
+            inst.mask = 0xff;
+            inst.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR | VK_GEOMETRY_INSTANCE_FORCE_OPAQUE_BIT_KHR;
+            inst.accelerationStructureReference = blas.address;
+            instances.push_back(inst);
+            s.blas.push_back(std::move(blas));
+        }
+        FF_TRY(ibuf, vk::upload_new(ctx, std::span<const VkAccelerationStructureInstanceKHR>(instances), as_input,
+                                    "TLAS instances"));
+        VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+        g.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+        g.geometry.instances.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR;
+        g.geometry.instances.data.deviceAddress = ibuf.address;
+        FF_TRY(tlas, build_as(ctx, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, g, uint32_t(instances.size())));
+        s.tlas = std::move(tlas);
+        s.has_tlas = true;
+        s.accel_build_ms = ms_since(t0);
+    }
+
+    s.cpu_triangles = std::move(soup);
+    return upload_strands(ctx, geo, spatial_order, std::move(s));
 }
 
 }  // namespace ff

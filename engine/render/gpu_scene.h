@@ -58,8 +58,10 @@ struct GpuScene {
 };
 
 // spatial_order: submit strands in Morton order of their middle point (faster; off only to test
-// that the result does not depend on the order).
+// that the result does not depend on the order). reuse_meshes: a scene uploaded from the same meshes (a
+// sequence whose strands change from frame to frame), whose triangle buffers, BVH and acceleration structures are
+// taken over instead of built again; it keeps only its strands.
 Result<GpuScene> upload_scene(vk::Context& ctx, const SceneGeometry& geometry, bool build_ray_query,
-                              bool spatial_order = true);
+                              bool spatial_order = true, GpuScene* reuse_meshes = nullptr);
 
 }  // namespace ff
