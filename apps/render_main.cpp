@@ -25,13 +25,17 @@ using namespace ff;
 
 namespace {
 
-bool same_lights(const std::vector<LightDesc>& a, const std::vector<LightDesc>& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i)
-        if (a[i].type != b[i].type || a[i].position != b[i].position || a[i].direction != b[i].direction ||
-            a[i].cone_deg != b[i].cone_deg || a[i].color != b[i].color || a[i].intensity != b[i].intensity)
-            return false;
-    return true;
+// What moved between two frames' lights: nothing, only colours and intensities (the shadow buffers stay), or
+// where they are or point (the shadow buffers are made again).
+enum class LightChange { none, shading, shadows };
+LightChange light_change(const std::vector<LightDesc>& a, const std::vector<LightDesc>& b) {
+    LightChange c = LightChange::none;
+    for (size_t i = 0; i < a.size(); ++i) {
+        if (a[i].position != b[i].position || a[i].direction != b[i].direction || a[i].cone_deg != b[i].cone_deg)
+            return LightChange::shadows;
+        if (a[i].color != b[i].color || a[i].intensity != b[i].intensity) c = LightChange::shading;
+    }
+    return c;
 }
 
 // The files a frame's meshes and strands come from: the same lists mean the same geometry (generators do not
@@ -94,15 +98,17 @@ int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl,
                 gpu_meshes = std::move(meshes);
                 gpu_hair = std::move(hair);
             }
-            if (!renderer || !same_lights(at.lights, renderer_lights)) {
-                renderer.reset();
+            if (!renderer) {
                 FF_TRY(r, Renderer::create(ctx, at, gpu, cl.settings));
                 renderer = std::move(r);
-                renderer_lights = at.lights;
                 made += made.empty() ? "shadow buffers" : ", shadow buffers";
             } else {
+                const LightChange change = light_change(at.lights, renderer_lights);
+                if (change != LightChange::none) renderer->set_lights(at.lights);
+                if (change == LightChange::shadows) made = "shadow buffers";
                 renderer->set_camera(at.camera);
             }
+            renderer_lights = at.lights;
             if (cl.deep) {
                 FF_TRY(deep, renderer->render_deep());
                 FF_TRY(staged, stage_deep(out, deep));

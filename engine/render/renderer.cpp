@@ -112,6 +112,18 @@ void Renderer::set_camera(const CameraDesc& camera) {
     scene_.camera = camera;
 }
 
+void Renderer::set_lights(const std::vector<LightDesc>& lights) {
+    FF_CHECK(lights.size() == scene_.lights.size());
+    bool moved = false;
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const LightDesc &a = lights[i], &b = scene_.lights[i];
+        FF_CHECK(a.type == b.type);
+        moved |= a.position != b.position || a.direction != b.direction || a.cone_deg != b.cone_deg;
+    }
+    scene_.lights = lights;
+    if (moved) mesh_shadows_valid_ = hair_shadows_valid_ = false;
+}
+
 std::vector<uint32_t> Renderer::drawn_strands() const {
     const DrawList& l = *camera_list();
     std::vector<glm::uvec2> ranges(l.capacity_strands);

@@ -54,6 +54,9 @@ public:
 
     // Moves the camera (same image size). Lights and shadow buffers are unaffected.
     void set_camera(const CameraDesc& camera);
+    // Changes the lights (the same number, each of the same type). The shadow buffers are kept when only colours
+    // and intensities changed, and made again on the next frame when a position, direction or cone did.
+    void set_lights(const std::vector<LightDesc>& lights);
     const Scene& scene() const { return scene_; }
     const RenderSettings& settings() const { return settings_; }
     const GpuScene& gpu_scene() const { return *gpu_; }

@@ -177,5 +177,38 @@ TEST_F(CancelledFrame, KeepsNothing) {
     }
 }
 
+// Renderer::set_lights, as a sequence changes its lights: a dimmer light keeps the shadow buffers, a moved one
+// has them made again; either way the frame equals a fresh renderer's with those lights, to the bit.
+class SetLights : public GpuTest {};
+
+TEST_F(SetLights, EqualsAFreshRenderer) {
+    Scene scene = parse(scene_a);
+    auto geo = load_geometry(scene);
+    ASSERT_TRUE(geo.has_value()) << geo.error().message;
+    RenderSettings settings;
+    settings.shadow_res = 256;
+    auto r = Renderer::create(context(), scene, *geo, settings);
+    ASSERT_TRUE(r.has_value()) << r.error().message;
+    ASSERT_TRUE((*r)->render().has_value());
+    Scene dim = scene, moved = scene;
+    dim.lights[0].intensity *= 0.5f;
+    moved.lights[0].position += glm::vec3(0.4f, 0.0f, -0.3f);
+    for (const Scene* next : {&dim, &moved}) {
+        SCOPED_TRACE(next == &dim ? "dimmer" : "moved");
+        (*r)->set_lights(next->lights);
+        FrameStats stats;
+        auto got = (*r)->render(&stats);
+        ASSERT_TRUE(got.has_value()) << got.error().message;
+        bool remade = false;
+        for (auto& [name, ms] : stats.passes) remade |= name == "shadow.mesh";
+        EXPECT_EQ(remade, next == &moved) << "shadow buffers " << (remade ? "remade" : "kept");
+        auto fresh = Renderer::create(context(), *next, *geo, settings);
+        ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
+        auto want = (*fresh)->render();
+        ASSERT_TRUE(want.has_value()) << want.error().message;
+        EXPECT_TRUE(got->rgba == want->rgba);
+    }
+}
+
 }  // namespace
 }  // namespace ff::test
