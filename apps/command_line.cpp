@@ -85,6 +85,13 @@ const std::vector<AppOption>& app_options() {
               return std::nullopt;
           }},
          true, false, false},
+        {{"--aovs", "", "add layers to the flat -o .exr: hair.R,G,B,A (the strands alone, premultiplied, over\n"
+          "nothing) and hairless.R,G,B,A (the hairless surface over the background)",
+          [](const char*, CommandLine& c) -> R {
+              c.aovs = true;
+              return std::nullopt;
+          }},
+         true, false, false},
         {{"--stats", "FILE", "write per-pass milliseconds and counts as JSON",
           [](const char* v, CommandLine& c) { return file_name(v, c.stats_path); }},
          true, false, false},
@@ -243,6 +250,8 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         std::string ext = std::filesystem::path(c.output).extension().string();
         for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));
         if (c.deep && ext != ".exr") return fail("--deep: writes an OpenEXR deep image: -o must end in .exr");
+        if (c.aovs && (ext != ".exr" || c.deep))
+            return fail("--aovs: adds layers to a flat OpenEXR image: -o must end in .exr, without --deep");
         if (c.frame_range && c.frame_range->frames().size() > 1 && !c.stats_path.empty())
             return fail("--stats: describes one frame; a --frame-range of several prints each frame's time");
     }

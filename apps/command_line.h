@@ -34,6 +34,7 @@ struct CommandLine {
     bool skip_existing = false;             // frames whose output exists are not rendered again
     bool slurm_array = false;               // this Slurm array task renders its chunk of the range
     bool deep = false;                      // -o is an OpenEXR deep image (io/deep_image.h)
+    bool aovs = false;                      // the flat .exr gets "hair" and "hairless" layers
     // filiform-view
     bool refine = true;  // a refining frame (supersampled surfaces) after the full one
     // filiform-view's scripted mode (stats_path too: latency and rates as JSON)

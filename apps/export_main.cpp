@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/animation.h"
 #include "scene/scene_geometry.h"
 
 using namespace ff;
@@ -284,7 +285,8 @@ int main(int argc, char** argv) {
     auto parsed = load_scene_file(positional[0]);
     if (!parsed) return error(parsed.error());
     for (auto& w : parsed->warnings) std::fprintf(stderr, "filiform-export: warning: %s\n", w.c_str());
-    Scene scene = std::move(parsed->scene);
+    // An animated scene is exported at its first frame, as filiform-render renders it without --frame-range.
+    Scene scene = scene_at_frame(parsed->scene, first_frame(parsed->scene));
     if (width) scene.camera.width = *width;
     if (height) scene.camera.height = *height;
     auto geometry = load_geometry(scene, [&](const std::string& s) {

@@ -114,6 +114,12 @@ int render_sequence(vk::Context& ctx, const Scene& scene, const CommandLine& cl,
                 FF_TRY(staged, stage_deep(out, deep));
                 return staged.commit();
             }
+            if (cl.aovs) {
+                FrameImage flat, hair, hairless;
+                FF_TRY(deep, renderer->render_deep(nullptr, &flat, &hair, &hairless));
+                FF_TRY(staged, stage_frame(out, flat, {{"hair", &hair}, {"hairless", &hairless}}));
+                return staged.commit();
+            }
             FF_TRY(image, renderer->render());
             FF_TRY(staged, stage_frame(out, image));
             return staged.commit();
@@ -322,6 +328,11 @@ int main(int argc, char** argv) {
                          "fragment pool (raise --fragment-budget)\n", (unsigned long long)stats.pool_overflow);
     }
     auto staged_image = [&]() -> Result<StagedFile> {
+        if (cl.aovs) {
+            FrameImage flat, hair, hairless;
+            FF_TRY(deep, (*renderer)->render_deep(nullptr, &flat, &hair, &hairless));
+            return stage_frame(still_output, flat, {{"hair", &hair}, {"hairless", &hairless}});
+        }
         if (!cl.deep) return stage_frame(still_output, *image);
         FF_TRY(deep, (*renderer)->render_deep());
         say("  deep: " + std::to_string(deep.samples.size()) + " samples (" +

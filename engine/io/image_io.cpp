@@ -2,6 +2,8 @@
 // OIIO that the data is already unassociated) so the result does not depend on OIIO's conversion choices.
 #include "io/image_io.h"
 
+#include "core/text.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -55,7 +57,7 @@ std::vector<uint8_t> encode_png_pixels(const FrameImage& frame) {
 }
 
 Result<void> write_with_oiio(const fs::path& final_path, const fs::path& temp_path, const FrameImage& frame,
-                             Format format) {
+                             Format format, const std::vector<ImageLayer>& layers) {
     const std::string name = final_path.string();
     auto out = OIIO::ImageOutput::create(final_path.string());
     if (!out) return fail(name + ": cannot write: " + oiio_error<OIIO::ImageOutput>(nullptr));
@@ -76,10 +78,15 @@ Result<void> write_with_oiio(const fs::path& final_path, const fs::path& temp_pa
         type = OIIO::TypeDesc::UINT8;
     } else {
         const bool with_z = !frame.depth.empty();
-        const int nch = with_z ? 5 : 4;
+        const int base = with_z ? 5 : 4, nch = base + 4 * int(layers.size());
         spec = OIIO::ImageSpec(w, h, nch, OIIO::TypeDesc::FLOAT);
         spec.channelnames = {"R", "G", "B", "A"};
         if (with_z) spec.channelnames.push_back("Z");
+        for (const ImageLayer& l : layers) {
+            if (!l.image || l.image->width != frame.width || l.image->height != frame.height)
+                return fail(name + ": cannot write: layer " + quote_value(l.name) + " is not the image's size");
+            for (const char* c : {".R", ".G", ".B", ".A"}) spec.channelnames.push_back(l.name + c);
+        }
         spec.alpha_channel = 3;
         spec.z_channel = with_z ? 4 : -1;
         spec.attribute("oiio:ColorSpace", "Linear");
@@ -88,6 +95,8 @@ Result<void> write_with_oiio(const fs::path& final_path, const fs::path& temp_pa
         for (size_t i = 0; i < frame.rgba.size(); ++i) {
             for (int k = 0; k < 4; ++k) exr_pixels[i * nch + k] = frame.rgba[i][k];
             if (with_z) exr_pixels[i * nch + 4] = frame.depth[i];
+            for (size_t l = 0; l < layers.size(); ++l)
+                for (int k = 0; k < 4; ++k) exr_pixels[i * nch + base + 4 * l + k] = layers[l].image->rgba[i][k];
         }
         data = exr_pixels.data();
         type = OIIO::TypeDesc::FLOAT;
@@ -119,7 +128,8 @@ Result<void> write_frame(const std::filesystem::path& path, const FrameImage& fr
     return staged.commit();
 }
 
-Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame) {
+Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame,
+                               const std::vector<ImageLayer>& layers) {
     const std::string name = path.string();
     const Format format = format_of(path);
     if (format == Format::unknown)
@@ -143,7 +153,9 @@ Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameIma
     if (fs::is_directory(path, ec)) return fail(name + ": cannot write: it is a folder");
 
     StagedFile staged(path);
-    if (auto r = write_with_oiio(path, staged.temp_path(), frame, format); !r) return std::unexpected(r.error());
+    if (!layers.empty() && format != Format::exr)
+        return fail(name + ": cannot write: layers (--aovs) need an .exr");
+    if (auto r = write_with_oiio(path, staged.temp_path(), frame, format, layers); !r) return std::unexpected(r.error());
     return staged;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -26,8 +27,14 @@ struct FrameImage {
 Result<void> write_frame(const std::filesystem::path& path, const FrameImage& frame);
 
 // The same write, left under its temporary name until the caller commits it: for writing several outputs and
-// then moving them all into place.
-Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame);
+// then moving them all into place. `layers` (.exr only): more RGBA layers of the same size, written as channels
+// "NAME.R", "NAME.G", "NAME.B", "NAME.A" after the main image's (OpenEXR's layer convention).
+struct ImageLayer {
+    std::string name;
+    const FrameImage* image = nullptr;
+};
+Result<StagedFile> stage_frame(const std::filesystem::path& path, const FrameImage& frame,
+                               const std::vector<ImageLayer>& layers = {});
 
 // What can be checked before rendering: a .png or .exr extension, and check_output_path (output_file.h).
 Result<void> check_frame_path(const std::filesystem::path& path);

@@ -364,7 +364,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
     return img;
 }
 
-Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat) {
+Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat, FrameImage* hair, FrameImage* hairless) {
     if (settings_.visibility != Visibility::lists || settings_.method != Method::blend)
         return fail("--deep: needs the per-pixel fragment lists (--visibility lists, --method blend)");
     // The flat frame first: it settles the bands (a pool overflow splits the frame finer) and leaves the surface
@@ -384,6 +384,8 @@ Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat) {
     deep.width = w;
     deep.height = h;
     deep.first.reserve(n + 1);
+    for (FrameImage* layer : {hair, hairless})
+        if (layer) *layer = FrameImage{w, h, std::vector<glm::vec4>(n, glm::vec4(0.0f)), {}};
     std::vector<uint32_t> heads;
     std::vector<gpu::GpuFragment> nodes;
     struct Frag {
@@ -439,7 +441,14 @@ Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat) {
                         deep.samples.push_back({frags[k].depth, frags.back().depth,
                                                 glm::vec4(c / wsum * (1.0f - t), 1.0f - t)});
                 }
+                if (hair) {  // the strand samples so far, "over" front to back
+                    glm::vec4 acc(0.0f);
+                    for (size_t i = deep.first.back(); i < deep.samples.size(); ++i)
+                        acc += (1.0f - acc.a) * deep.samples[i].rgba;
+                    hair->rgba[pix] = acc;
+                }
                 const glm::vec4 p = surface[pix];
+                if (hairless) hairless->rgba[pix] = p + (1.0f - p.a) * glm::vec4(glm::vec3(bg) * bg.a, bg.a);
                 if (p != glm::vec4(0.0f))
                     deep.samples.push_back({surface_depth[pix], surface_depth[pix], p});
                 if (bg.a > 0.0f) {

@@ -49,8 +49,10 @@ public:
     // The frame as a deep image (io/deep_image.h): each pixel's strand fragments front to back (the nearest
     // max_per_pixel of them, then the farther ones merged into one sample as the blend does), the hairless
     // surface, the background. Needs the per-pixel lists: Visibility::lists and Method::blend. `flat` (if given)
-    // gets the flat frame of the same fragments, which the deep image flattens to.
-    Result<DeepImage> render_deep(FrameStats* stats = nullptr, FrameImage* flat = nullptr);
+    // gets the flat frame of the same fragments, which the deep image flattens to; `hair` and `hairless` the
+    // layers a compositor asks for: the strands alone over nothing, and the hairless surface over the background.
+    Result<DeepImage> render_deep(FrameStats* stats = nullptr, FrameImage* flat = nullptr, FrameImage* hair = nullptr,
+                                  FrameImage* hairless = nullptr);
 
     // Moves the camera (same image size). Lights and shadow buffers are unaffected.
     void set_camera(const CameraDesc& camera);

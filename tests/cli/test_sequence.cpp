@@ -223,7 +223,8 @@ namespace {
 
 // --deep: the deep EXR holds, per pixel, samples sorted front to back with finite Z <= ZBack and alpha in [0, 1]:
 // at most max-per-pixel strand fragments plus one merged tail, the hairless surface and the background; flattened
-// (our own "over" and OpenImageIO's deep flatten) it is the flat EXR of the same frame to 1e-3.
+// (our own "over" and OpenImageIO's deep flatten) it is the flat EXR of the same frame to 1e-3. And --aovs' layers
+// compose to the frame.
 TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
     ASSERT_EQ(render("--frame-range 1 --max-per-pixel 2 --lod off -o flat.exr -q").status, 0);
     Run deep = render("--frame-range 1 --max-per-pixel 2 --lod off --deep -o deep.exr -q");
@@ -263,6 +264,33 @@ TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
             for (int c = 0; c < 4; ++c) worst_oiio = std::max(worst_oiio, std::abs(theirs.rgba[p][c] - flat.rgba[p][c]));
         EXPECT_LT(worst_oiio, 1e-3f);
     }
+    // --aovs: the flat frame's "hair" and "hairless" layers; the frame is the one over the other.
+    Run aovs = render("--frame-range 1 --max-per-pixel 2 --lod off --aovs -o aovs.exr -q");
+    ASSERT_EQ(aovs.status, 0) << aovs.err;
+    if (std::system("command -v oiiotool >/dev/null 2>&1") == 0) {
+        for (const char* layer : {"hair", "hairless"}) {
+            const std::string l = layer;
+            const std::string cmd = "cd " + quoted(dir_) + " && oiiotool aovs.exr --ch " + l + ".R," + l + ".G," + l +
+                                    ".B," + l + ".A --chnames R,G,B,A -o " + l + ".exr";
+            ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        }
+        FrameImage main = frame("aovs.exr"), hair = frame("hair.exr"), hairless = frame("hairless.exr");
+        ASSERT_EQ(hair.rgba.size(), main.rgba.size());
+        ASSERT_EQ(hairless.rgba.size(), main.rgba.size());
+        float worst_over = 0.0f;
+        size_t hair_pixels = 0;
+        for (size_t p = 0; p < main.rgba.size(); ++p) {
+            const glm::vec4 over = hair.rgba[p] + (1.0f - hair.rgba[p].a) * hairless.rgba[p];
+            for (int c = 0; c < 4; ++c) worst_over = std::max(worst_over, std::abs(over[c] - main.rgba[p][c]));
+            hair_pixels += hair.rgba[p].a > 0.0f;
+            EXPECT_LE(hair.rgba[p].a, 1.0f);
+            EXPECT_NEAR(hairless.rgba[p].a, 1.0f, 1e-6f);  // the background is opaque
+        }
+        EXPECT_LT(worst_over, 1e-5f);
+        EXPECT_GT(hair_pixels, 50u);
+        EXPECT_LT(hair_pixels, main.rgba.size() / 2);
+    }
+
     Run png = render("--frame-range 2 --deep -o deep.png -q");
     EXPECT_EQ(png.status, 2);
     EXPECT_NE(png.err.find("--deep: writes an OpenEXR deep image: -o must end in .exr"), std::string::npos) << png.err;
