@@ -296,6 +296,15 @@ def scene_seeds():
         '{"meshes": [{"file": "d.glb", "scale": 3}], "hair": [{"generator": "fur", "count": 25, "segments": 2}]}')
     put("corpus", "scene", "files.json",
         '{"meshes": [{"file": "c.gltf"}], "hair": [{"file": "a.hair"}, {"file": "b.tfx", "translate": [1, 2, 3]}]}')
+    put("corpus", "scene", "animated.json", json.dumps({
+        "camera": {"eye": [0, 1, 3], "target": [0, 1, 0],
+                   "keys": [{"frame": 1, "eye": [1, 1, 3]}, {"frame": 12, "fov_y": 30, "up": [0, 1, 0.1]}]},
+        "lights": [{"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0],
+                    "keys": [{"frame": 0, "intensity": 2, "color": [1, 0.5, 0.5]}, {"frame": 9, "position": [1, 3, 0]}]}],
+        "hair": [{"file": "a.hair"}, {"file": "b.%04d.tfx"}]}, indent=1))
+    put("corpus", "scene", "turntable.json",
+        '{"camera": {"turntable": {"frames": 24, "axis": [0, 1, 0], "center": [0, 1, 0], "first_frame": 3}},'
+        ' "meshes": [{"file": "c.%d.gltf"}], "hair": [{"generator": "grass", "count": 10}]}')
     put("corpus", "scene", "unknown_keys.json",
         '{"comment": "x", "lights": [{"type": "directional", "cone_deg": 10, "note": 1}],'
         ' "hair": [{"generator": "grass", "count": 5, "scale": 2}]}')
@@ -351,6 +360,10 @@ def options_seeds():
     put("corpus", "options", "lod.args", args("--lod", "on", "--lod-px", "0.5", "--no-hair", "--validation",
                                               "--surface-spp", "2"))
     put("corpus", "options", "help.args", args("--help"))
+    put("corpus", "options", "sequence.args", args("shot.json", "--frame-range", "1-24:2", "--skip-existing",
+                                                   "--slurm-array", "-o", "out.%04d.exr"))
+    put("corpus", "options", "deep.args", args("--frame-range", "7", "--deep", "-o", "deep.exr"))
+    put("corpus", "options", "aovs.args", args("--aovs", "-o", "layers.exr", "--max-per-pixel", "4"))
     # Each must be refused with one clean line.
     put("regressions", "options", "unknown_ansi.args", args("--\x1b[2Jgone\nnext"))
     put("regressions", "options", "value_missing.args", args("--width"))
