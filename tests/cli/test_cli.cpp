@@ -297,8 +297,10 @@ TEST_F(Cli, BothAppsTakeTheSameSettings) {
     ASSERT_EQ(std::system((quoted(view) + " --help > " + quoted(dir_ / "view.txt")).c_str()), 0);
     const std::set<std::string> render = long_flags(read_file(dir_ / "render.txt")),
                                 viewer = long_flags(read_file(dir_ / "view.txt"));
-    // The apps' own: filiform-render's output and timing, filiform-view's scripted mode.
-    const std::set<std::string> render_only = {"--output", "--width", "--height", "--frames", "--stats"};
+    // The apps' own: filiform-render's output, timing and sequences, filiform-view's scripted mode.
+    const std::set<std::string> render_only = {"--output",        "--width",       "--height", "--frames",
+                                               "--stats",         "--frame-range", "--deep",   "--aovs",
+                                               "--skip-existing", "--slurm-array"};
     for (const std::string& f : render) {
         if (!render_only.count(f)) EXPECT_TRUE(viewer.count(f)) << f << " is in filiform-render --help only";
     }

@@ -22,15 +22,15 @@ struct Fixture {
     Fixture() {
         Control h;
         h.kind = Control::Kind::toggle;
-        h.label = "hair";
-        h.key_names = "H";
+        h.label = std::string("hair");
+        h.key_names = std::string("H");
         h.keys = {GLFW_KEY_H};
         h.get = [this] { return hair; };
         h.set = [this](bool v) { hair = v; };
         table.push_back(h);
         Control b = h;
-        b.label = "ray queries";
-        b.key_names = "B";
+        b.label = std::string("ray queries");
+        b.key_names = std::string("B");
         b.keys = {GLFW_KEY_B};
         b.get = [this] { return rq; };
         b.set = [this](bool v) { rq = v; };
@@ -39,8 +39,8 @@ struct Fixture {
         table.push_back(b);
         Control r;
         r.kind = Control::Kind::choice;
-        r.label = "shadow res";
-        r.key_names = "[ ]";
+        r.label = std::string("shadow res");
+        r.key_names = std::string("[ ]");
         r.keys = {GLFW_KEY_RIGHT_BRACKET};
         r.keys_back = {GLFW_KEY_LEFT_BRACKET};
         r.repeats = true;
@@ -49,8 +49,8 @@ struct Fixture {
         r.choose = [this](uint32_t v) { res = v; };
         table.push_back(r);
         Control p = r;
-        p.label = "PCF";
-        p.key_names = "P";
+        p.label = std::string("PCF");
+        p.key_names = std::string("P");
         p.keys = {GLFW_KEY_P};
         p.keys_back = {};
         p.repeats = false;
@@ -60,8 +60,8 @@ struct Fixture {
         table.push_back(p);
         Control a;
         a.kind = Control::Kind::action;
-        a.label = "reset";
-        a.key_names = "R";
+        a.label = std::string("reset");
+        a.key_names = std::string("R");
         a.keys = {GLFW_KEY_R};
         a.act = [this] { ++resets; };
         table.push_back(a);

@@ -49,10 +49,10 @@ protected:
     void TearDown() override {
         if (!HasFailure()) fs::remove_all(dir_);
     }
-    // 30 strands swaying with the frame.
+    // 30 strands swaying with the frame; 45 at frame 4 (a strand count that changes within the sequence).
     void write_groom(int frame) {
         HairFile h;
-        for (int k = 0; k < 30; ++k) {
+        for (int k = 0; k < (frame == 4 ? 45 : 30); ++k) {
             const float x = -0.4f + 0.025f * float(k), lean = 0.05f * float(frame);
             for (int p = 0; p <= 4; ++p)
                 h.strands.points.push_back({x + lean * float(p) / 4.0f, -0.2f + 0.1f * float(p), 0.1f + 0.02f * float(k % 5)});
@@ -105,7 +105,9 @@ TEST_F(Sequence, RangeEqualsSingleFramesAndAFailedFrameLeavesNoFile) {
         FrameImage a = frame(name), b = frame("alone.png");
         ASSERT_EQ(a.rgba.size(), 64u * 48u);
         EXPECT_TRUE(a.rgba == b.rgba) << "the sequence's frame differs from the frame rendered alone";
-        if (!previous.rgba.empty()) EXPECT_FALSE(a.rgba == previous.rgba) << "nothing moved";
+        if (!previous.rgba.empty()) {
+            EXPECT_FALSE(a.rgba == previous.rgba) << "nothing moved";
+        }
         previous = a;
     }
 }
@@ -243,7 +245,9 @@ TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
             ASSERT_TRUE(std::isfinite(x.z) && std::isfinite(x.zback) && x.z <= x.zback) << "pixel " << p;
             ASSERT_TRUE(x.rgba.a >= 0.0f && x.rgba.a <= 1.0f) << "pixel " << p;
             for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(x.rgba[c]));
-            if (s > d->first[p]) ASSERT_LE(d->samples[s - 1].z, x.z) << "pixel " << p << " not sorted";
+            if (s > d->first[p]) {
+                ASSERT_LE(d->samples[s - 1].z, x.z) << "pixel " << p << " not sorted";
+            }
         }
     }
     EXPECT_GT(with_hair, 50u) << "pixels with strand samples";
