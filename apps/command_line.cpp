@@ -55,7 +55,8 @@ const std::vector<AppOption>& app_options() {
           [](const char* v, CommandLine& c) { return positive(v, c.frames); }},
          true, false, false},
         {{"--frame-range", "A-B[:STEP]",
-          "render animation frames A to B (every STEP-th); -o then holds a frame pattern (out.%04d.exr);\n"
+          "render animation frames A to B (every STEP-th; \"scene\": the scene's own keys' or turntable's\n"
+          "range); -o then holds a frame pattern (out.%04d.exr);\n"
           "a failed frame leaves no file and the others are still rendered (exit status 1)",
           [](const char* v, CommandLine& c) -> R {
               FrameRange r;
@@ -252,7 +253,7 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         if (c.deep && ext != ".exr") return fail("--deep: writes an OpenEXR deep image: -o must end in .exr");
         if (c.aovs && (ext != ".exr" || c.deep))
             return fail("--aovs: adds layers to a flat OpenEXR image: -o must end in .exr, without --deep");
-        if (c.frame_range && c.frame_range->frames().size() > 1 && !c.stats_path.empty())
+        if (c.frame_range && (c.frame_range->from_scene || c.frame_range->frames().size() > 1) && !c.stats_path.empty())
             return fail("--stats: describes one frame; a --frame-range of several prints each frame's time");
     }
     if (!render) {

@@ -186,10 +186,34 @@ int main(int argc, char** argv) {
         return 1;
     };
 
+    Scene scene;
+    if (scene_path.empty()) {
+        scene = default_scene();
+        say("scene: built-in default (a head of hair over a ground plane, spot light)");
+    } else {
+        auto parsed = load_scene_file(scene_path);
+        if (!parsed) return error(parsed.error());
+        for (auto& w : parsed->warnings) std::fprintf(stderr, "filiform-render: warning: %s\n", w.c_str());
+        scene = std::move(parsed->scene);
+        say("scene: " + scene_path);
+    }
+    if (width) scene.camera.width = *width;
+    if (height) scene.camera.height = *height;
+
     // The frames: one (the scene's first) without --frame-range; with --slurm-array, this task's chunk.
     std::vector<int64_t> sequence;
     if (cl.frame_range) {
-        sequence = cl.frame_range->frames();
+        FrameRange range = *cl.frame_range;
+        if (range.from_scene) {
+            auto own = scene_frame_range(scene);
+            if (!own)
+                return error({"--frame-range scene: " + (scene_path.empty() ? std::string("the built-in scene") : scene_path) +
+                              " has no camera or light keys and no turntable to take a range from (give A-B)"});
+            range.first = own->first;
+            range.last = own->second;
+            say("frames " + std::to_string(range.first) + "-" + std::to_string(range.last) + " (the scene's own)");
+        }
+        sequence = range.frames();
         if (sequence.size() > 1 && !has_frame_pattern(output))
             return error({"--output: " + quote_value(output) + " has no frame pattern for a range of " +
                           std::to_string(sequence.size()) + " frames (e.g. out.%04d.exr)"});
@@ -213,19 +237,6 @@ int main(int argc, char** argv) {
             return error({"--stats: " + stats_path + " is also the --output image"});
     }
 
-    Scene scene;
-    if (scene_path.empty()) {
-        scene = default_scene();
-        say("scene: built-in default (a head of hair over a ground plane, spot light)");
-    } else {
-        auto parsed = load_scene_file(scene_path);
-        if (!parsed) return error(parsed.error());
-        for (auto& w : parsed->warnings) std::fprintf(stderr, "filiform-render: warning: %s\n", w.c_str());
-        scene = std::move(parsed->scene);
-        say("scene: " + scene_path);
-    }
-    if (width) scene.camera.width = *width;
-    if (height) scene.camera.height = *height;
 
     // The device first, so that an image it cannot hold is refused before the geometry is loaded; the error
     // names the size as the user gave it.

@@ -27,12 +27,20 @@ std::vector<int64_t> FrameRange::frames() const {
 }
 
 std::optional<std::string> parse_frame_range(const char* text, FrameRange& out) {
-    const std::string expected = "A-B or A-B:STEP, frames 0 <= A <= B <= " + std::to_string(max_frame) + ", STEP >= 1";
+    const std::string expected =
+        "A-B, A-B:STEP or scene[:STEP], frames 0 <= A <= B <= " + std::to_string(max_frame) + ", STEP >= 1";
     if (!text) return expected;
     std::string s = text, range = s, step = "1";
     if (size_t colon = s.find(':'); colon != std::string::npos) {
         range = s.substr(0, colon);
         step = s.substr(colon + 1);
+    }
+    if (range == "scene") {
+        FrameRange r;
+        r.from_scene = true;
+        if (!parse_int(step, r.step) || r.step < 1) return expected;
+        out = r;
+        return std::nullopt;
     }
     std::string a = range, b = range;
     if (size_t dash = range.find('-'); dash != std::string::npos) {

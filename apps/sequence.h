@@ -14,10 +14,12 @@ namespace ff {
 
 struct FrameRange {
     int64_t first = 1, last = 1, step = 1;
+    bool from_scene = false;  // "scene": first and last are the scene's own (scene_frame_range), step as given
     std::vector<int64_t> frames() const;  // first, first + step, ... <= last
 };
 
-// "A-B", "A-B:STEP" or "A" (one frame): 0 <= A <= B <= max_frame, STEP >= 1. The error is what was expected.
+// "A-B", "A-B:STEP", "A" (one frame) or "scene[:STEP]" (the scene's own range, resolved once it is read):
+// 0 <= A <= B <= max_frame, STEP >= 1. The error is what was expected.
 std::optional<std::string> parse_frame_range(const char* text, FrameRange& out);
 
 // The frames that this task of a Slurm job array renders: `frames` cut into as many contiguous chunks as the

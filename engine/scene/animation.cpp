@@ -98,6 +98,19 @@ int64_t first_frame(const Scene& s) {
     return first.value_or(1);
 }
 
+std::optional<std::pair<int64_t, int64_t>> scene_frame_range(const Scene& s) {
+    std::optional<std::pair<int64_t, int64_t>> r;
+    auto take = [&](int64_t lo, int64_t hi) {
+        r = r ? std::pair{std::min(r->first, lo), std::max(r->second, hi)} : std::pair{lo, hi};
+    };
+    if (!s.camera_keys.empty()) take(s.camera_keys.front().frame, s.camera_keys.back().frame);
+    if (s.turntable) take(s.turntable->first_frame, s.turntable->first_frame + s.turntable->frames - 1);
+    for (const LightDesc& l : s.lights)
+        if (!l.keys.empty()) take(l.keys.front().frame, l.keys.back().frame);
+    if (r) r->second = std::min(r->second, max_frame);
+    return r;
+}
+
 Scene scene_at_frame(const Scene& scene, int64_t frame) {
     Scene s = scene;
     CameraDesc& c = s.camera;

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -56,6 +57,9 @@ std::string format_frame(const std::string& pattern, int64_t frame);
 bool is_animated(const Scene& scene);
 // The frame a still render of the scene shows: the first key's or the turntable's first frame; 1 without either.
 int64_t first_frame(const Scene& scene);
+// The frames the scene's animation spans: from the first key (or the turntable's first frame) to the last key (or
+// the turntable's last frame, first + frames - 1); none for a scene without keys or turntable.
+std::optional<std::pair<int64_t, int64_t>> scene_frame_range(const Scene& scene);
 // The scene as it is at `frame`: camera and lights interpolated, frame patterns in file names resolved.
 Scene scene_at_frame(const Scene& scene, int64_t frame);
 

@@ -133,8 +133,8 @@ TEST_F(Sequence, MisuseIsOneErrorLine) {
         int status;
     } cases[] = {
         {"--frame-range 1-3 -o out.png", "", "--output: \"out.png\" has no frame pattern for a range of 3 frames", 1},
-        {"--frame-range 3-1 -o out.%d.png", "", "--frame-range: expects A-B or A-B:STEP", 2},
-        {"--frame-range 1-4:0 -o out.%d.png", "", "--frame-range: expects A-B or A-B:STEP", 2},
+        {"--frame-range 3-1 -o out.%d.png", "", "--frame-range: expects A-B, A-B:STEP or scene[:STEP]", 2},
+        {"--frame-range 1-4:0 -o out.%d.png", "", "--frame-range: expects A-B, A-B:STEP or scene[:STEP]", 2},
         {"--skip-existing -o out.png", "", "--skip-existing: needs --frame-range A-B", 2},
         {"--frame-range 1-4 --slurm-array -o out.%d.png", "",
          "--slurm-array: not inside a Slurm job array (SLURM_ARRAY_TASK_ID is not set", 1},
@@ -157,6 +157,23 @@ TEST_F(Sequence, SlurmTaskRendersItsChunk) {
                    "SLURM_ARRAY_TASK_ID=11 SLURM_ARRAY_TASK_MIN=10 SLURM_ARRAY_TASK_MAX=12");
     ASSERT_EQ(r.status, 0) << r.err;
     for (int f = 1; f <= 4; ++f) EXPECT_EQ(fs::exists(dir_ / ("out." + std::to_string(f) + ".png")), f == 3) << f;
+}
+
+// --frame-range scene: the scene's own range (here its light keys, 1-5, reach past its 4-frame turntable); a scene
+// without keys or turntable has none, which is one error line.
+TEST_F(Sequence, SceneRange) {
+    write_groom(5);
+    Run r = render("--frame-range scene -o s.%d.png");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("frames 1-5 (the scene's own)"), std::string::npos) << r.err;
+    for (int f = 0; f <= 6; ++f) EXPECT_EQ(fs::exists(dir_ / ("s." + std::to_string(f) + ".png")), f >= 1 && f <= 5) << f;
+    std::ofstream(dir_ / "still.json") << R"({"camera": {"width": 16, "height": 16}})";
+    const std::string cmd = "cd " + quoted(dir_) + " && " + quoted(cli_test::app("filiform-render")) +
+                            " still.json --frame-range scene -o t.%d.png -q 2> err.txt";
+    EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1);
+    const std::string err = read_file(dir_ / "err.txt");
+    EXPECT_EQ(err, "filiform-render: error: --frame-range scene: still.json has no camera or light keys and no "
+                   "turntable to take a range from (give A-B)\n");
 }
 
 // The split itself: contiguous chunks in task order, sizes differing by at most one (earlier tasks longer),
@@ -213,7 +230,10 @@ TEST(FrameRangeOption, Forms) {
     EXPECT_EQ(r.frames(), (std::vector<int64_t>{7}));
     EXPECT_FALSE(parse_frame_range("1-10:4", r));
     EXPECT_EQ(r.frames(), (std::vector<int64_t>{1, 5, 9}));
-    for (const char* bad : {"", "-3", "1-", "a-b", "5-2", "1-2:0", "1-2:x", "0-99999999", "1-2-3"})
+    EXPECT_FALSE(parse_frame_range("scene:3", r));
+    EXPECT_TRUE(r.from_scene);
+    EXPECT_EQ(r.step, 3);
+    for (const char* bad : {"", "-3", "1-", "a-b", "5-2", "1-2:0", "1-2:x", "0-99999999", "1-2-3", "scenes", "scene:0"})
         EXPECT_TRUE(parse_frame_range(bad, r)) << bad;
 }
 

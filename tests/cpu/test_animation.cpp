@@ -44,6 +44,8 @@ TEST(Animation, CameraKeysAreExactAtKeysLinearBetweenHeldOutside) {
     expect_near(scene_at_frame(s, 0).camera.eye, {0, 2, 5});
     expect_near(scene_at_frame(s, 99).camera.eye, {4, 0, 5});
     EXPECT_FALSE(is_animated(parse_ok(R"({"camera": {"eye": [0, 0, 5]}})")));
+    EXPECT_EQ(scene_frame_range(s), (std::pair<int64_t, int64_t>{10, 30}));
+    EXPECT_FALSE(scene_frame_range(parse_ok(R"({"hair": [{"file": "g.%03d.hair"}]})")).has_value());
     EXPECT_TRUE(is_animated(s));
 }
 
@@ -52,6 +54,7 @@ TEST(Animation, TurntableTurnsOnceCounterClockwiseAboutItsAxis) {
         "turntable": {"frames": 8, "axis": [0, 2, 0], "first_frame": 3}}})");
     ASSERT_TRUE(s.turntable.has_value());
     EXPECT_EQ(first_frame(s), 3);
+    EXPECT_EQ(scene_frame_range(s), (std::pair<int64_t, int64_t>{3, 10}));
     expect_near(scene_at_frame(s, 3).camera.eye, {0, 1, 4});
     expect_near(scene_at_frame(s, 3 + 8).camera.eye, {0, 1, 4});  // one turn
     // A quarter turn counter-clockwise seen from +Y takes +Z to +X.

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # A real Slurm job array on this one machine: munged, slurmctld and slurmd started from a configuration generated
 # in a temporary folder (private munge key and socket, ports of their own), a 4-task array of
-# tools/render-array.sbatch over a 12-frame turntable, a bounded wait, then each of the 12 outputs compared byte
-# for byte with the same frame rendered alone, and each task's log checked for its own contiguous chunk
-# (frames 1-3, 4-6, 7-9, 10-12). The daemons are shut down on every exit. Where one cannot start, the test fails
+# tools/render-array.sbatch over a 12-frame turntable (the scene's own range), a bounded wait, then each of the
+# 12 outputs compared byte for byte with the same frame rendered alone, and each task's log checked for its own
+# contiguous chunk (frames 1-3, 4-6, 7-9, 10-12). The daemons are shut down on every exit. Where one cannot start, the test fails
 # with that daemon's own log.
 #
 #   bash tests/slurm/slurm_array.sh BUILD_DIR
@@ -108,7 +108,7 @@ cat > "$dir/shot.json" <<'JSON'
 JSON
 cd "$dir"
 job=$(sbatch --parsable --array=0-3 --cpus-per-task=1 --output="$dir/task-%a.log" \
-  --export=ALL,FILIFORM_RENDER="$render",FILIFORM_EXT=png "$source_dir/tools/render-array.sbatch" shot.json out 1-12 \
+  --export=ALL,FILIFORM_RENDER="$render",FILIFORM_EXT=png "$source_dir/tools/render-array.sbatch" shot.json out \
   2>&1) || fail "sbatch: $job"
 # Bounded wait: the array leaves the queue, then every task must have completed with exit code 0.
 for _ in $(seq 1 480); do
