@@ -24,6 +24,13 @@ std::optional<std::string> file_name(const char* v, std::string& dst) {
     return std::nullopt;
 }
 
+// A switch (an option without a value) that sets one field.
+template <bool CommandLine::*Field, bool Value = true>
+std::optional<std::string> set_switch(const char*, CommandLine& c) {
+    c.*Field = Value;
+    return std::nullopt;
+}
+
 std::optional<std::string> positive(const char* v, uint32_t& dst) {
     uint32_t x;
     if (!parse_uint(v, x) || x == 0) return std::string("a positive integer");
@@ -67,52 +74,31 @@ const std::vector<AppOption>& app_options() {
          true, false, false},
         {{"--skip-existing", "", "with --frame-range: skip frames whose output file exists (outputs are written\n"
           "whole or not at all, so a re-queued job resumes)",
-          [](const char*, CommandLine& c) -> R {
-              c.skip_existing = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::skip_existing>},
          true, false, false},
         {{"--slurm-array", "", "with --frame-range: render this Slurm array task's contiguous chunk of the range\n"
           "(from SLURM_ARRAY_TASK_ID, _MIN, _MAX or _COUNT; README \"Render farms\")",
-          [](const char*, CommandLine& c) -> R {
-              c.slurm_array = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::slurm_array>},
          true, false, false},
         {{"--deep", "", "write -o (.exr) as an OpenEXR deep image: per pixel the strand fragments front to back,\n"
           "the hairless surface and the background (Z, ZBack, premultiplied RGBA), for deep compositing",
-          [](const char*, CommandLine& c) -> R {
-              c.deep = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::deep>},
          true, false, false},
         {{"--aovs", "", "add layers to the flat -o .exr: hair.R,G,B,A (the strands alone, premultiplied, over\n"
           "nothing) and hairless.R,G,B,A (the hairless surface over the background)",
-          [](const char*, CommandLine& c) -> R {
-              c.aovs = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::aovs>},
          true, false, false},
         {{"--stats", "FILE", "write per-pass milliseconds and counts as JSON",
           [](const char* v, CommandLine& c) { return file_name(v, c.stats_path); }},
          true, false, false},
         {{"--no-refine", "", "after the full-quality frame, do not render a refining one (surfaces supersampled)",
-          [](const char*, CommandLine& c) -> R {
-              c.refine = false;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::refine, false>},
          false, true, false},
         {{"--validation", "", "enable the Khronos validation layer (also FF_VALIDATION=1)",
-          [](const char*, CommandLine& c) -> R {
-              c.validation = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::validation>},
          true, true, false},
         {{"-q, --quiet", "", "print errors only",
-          [](const char*, CommandLine& c) -> R {
-              c.quiet = true;
-              return std::nullopt;
-          }},
+          set_switch<&CommandLine::quiet>},
          true, true, false},
     };
     return table;
@@ -132,10 +118,7 @@ const std::vector<Option<CommandLine>>& script_options() {
              return std::nullopt;
          }},
         {"--interrupt", "", "one more orbit step while the full frame after the orbit renders (it is cancelled)",
-         [](const char*, CommandLine& c) -> R {
-             c.interrupt = true;
-             return std::nullopt;
-         }},
+         set_switch<&CommandLine::interrupt>},
         {"--hold", "SECONDS", "then keep running until the scene file has rested that long (reload tests)",
          [](const char* v, CommandLine& c) -> R {
              float s = 0.0f;

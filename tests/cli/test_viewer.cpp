@@ -67,10 +67,7 @@ protected:
     // peak_kib: also the run's peak resident memory, Xvfb's included (cli_test::system_with_peak).
     ViewerRun run(const std::string& binary, const std::string& args, bool x11, long* peak_kib = nullptr) {
         fs::path err = dir_ / "stderr.txt";
-        std::string cmd = "cd " + quoted(dir_) + " && ";
-        if (x11) cmd += "xvfb-run -a -n " + std::to_string(100 + getpid() % 800) + " ";
-        cmd += "env FF_VALIDATION=1 XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
-               quoted(cli_test::app(binary.c_str())) + " " + args + " 2>" + quoted(err) + " >/dev/null";
+        const std::string cmd = command(binary, args, err, x11);
         int raw = peak_kib ? cli_test::system_with_peak(cmd, peak_kib) : std::system(cmd.c_str());
         ViewerRun r;
         r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -78,15 +75,17 @@ protected:
         return r;
     }
 
-    // The command line run() would run, for spawn(). Under AddressSanitizer without its quarantine, which keeps
-    // freed memory resident on purpose and would read as growth (as cli_test::system_with_peak does);
-    // LeakSanitizer still checks the run.
-    std::string command(const std::string& binary, const std::string& args, const fs::path& err) {
+    // The command line of a run (under xvfb-run when `x11`), also for spawn(). `no_quarantine`: under
+    // AddressSanitizer without its quarantine, which keeps freed memory resident on purpose and would read as
+    // growth (as cli_test::system_with_peak does); LeakSanitizer still checks the run.
+    std::string command(const std::string& binary, const std::string& args, const fs::path& err, bool x11 = true,
+                        bool no_quarantine = false) {
         std::string asan;
-        if (const char* a = std::getenv("ASAN_OPTIONS"); a && *a)
+        if (const char* a = std::getenv("ASAN_OPTIONS"); no_quarantine && a && *a)
             asan = " ASAN_OPTIONS=" + cli_test::quoted(fs::path(std::string(a) + ":quarantine_size_mb=0:thread_local_quarantine_size_kb=0"));
-        return "cd " + quoted(dir_) + " && xvfb-run -a -n " + std::to_string(100 + getpid() % 800) +
-               " env FF_VALIDATION=1" + asan + " XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
+        std::string cmd = "cd " + quoted(dir_) + " && ";
+        if (x11) cmd += "xvfb-run -a -n " + std::to_string(100 + getpid() % 800) + " ";
+        return cmd + "env FF_VALIDATION=1" + asan + " XDG_RUNTIME_DIR=" + quoted(dir_ / "xdg") + " " +
                quoted(cli_test::app(binary.c_str())) + " " + args + " 2>" + quoted(err) + " >/dev/null";
     }
     static pid_t spawn(const std::string& cmd) {
@@ -250,7 +249,7 @@ TEST_F(Viewer, HotReloadStormEndsOnTheLastGoodScene) {
     };
     const fs::path err = dir_ / "stderr.txt";
     pid_t pid = spawn(command("filiform-view", "scene.json --frames 1 --hold 3 --screenshot view.png --stats stats.json",
-                              err));
+                              err, true, true));
     auto count = [&](const std::string& what) {
         std::string text = read_file(err);
         size_t n = 0;
