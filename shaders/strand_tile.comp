@@ -65,6 +65,13 @@ shared uvec4 sh_frag[FF_TILE_FRAGMENTS];
 // left one at pixel p (entry order is bit order), so that a pixel visits only its own fragments.
 shared uint sh_first[FF_TILE_BATCH];
 shared uvec2 sh_pixels[FF_TILE_BATCH];
+// Which entry each invocation builds the fragments of (step 1's second half): the batch's entries by their
+// candidate count, most first, so that the invocations of one SIMD chunk have about as many candidates each
+// (a chunk runs its loop as long as its busiest lane). sh_class counts the entries of each class
+// (touch_class), sh_cand holds each entry's candidate pixels.
+shared uint sh_order[FF_TILE_BATCH];
+shared uint sh_class[8];
+shared uvec2 sh_cand[FF_TILE_BATCH];
 shared uint sh_entries[2 * GROUP];
 shared float sh_zs[GROUP];                   // the hairless depth of the tile's pixels
 shared uint sh_sum[GROUP];                   // per subgroup: fragment counts, then live pixels
@@ -117,6 +124,10 @@ uvec2 touch_mask(SegmentRaster r, ivec2 origin, ivec2 lo, ivec2 hi) {
     return m;
 }
 
+// An entry's place in the batch's order by candidates: class 0 for 7 or more candidate pixels, ..., class 6 for
+// one, class 7 for none.
+uint touch_class(uint touch) { return touch == 0u ? 7u : 7u - min(touch, 7u); }
+
 // Writes pixel pix: the premultiplied hair-and-surface colour P over the background, and its depth.
 void write_pixel(uint pix, vec4 P, float depth) {
     vec4 bg = frame.background;
@@ -161,6 +172,7 @@ void main() {
         sh_done[tid] = 0u;
         sh_behind[tid] = 0u;
     }
+    if (tid < 8u) sh_class[tid] = 0u;
     barrier();
     if (!inside) atomicOr(sh_done[tid >> 5u], 1u << (tid & 31u));
 
@@ -219,15 +231,27 @@ void main() {
         uint incl = subgroupInclusiveAdd(touch);
         if (gl_SubgroupInvocationID == gl_SubgroupSize - 1u) sh_sum[gl_SubgroupID] = incl;
         if (tid == 0u) sh_stop = min(uint(FF_TILE_BATCH), limit - b);
+        const uint cls = touch_class(touch);
+        const uint rank = atomicAdd(sh_class[cls], 1u);  // (the order within a class does not matter)
         barrier();
         uint first = incl - touch;
         for (uint g = 0u; g < gl_SubgroupID; ++g) first += sh_sum[g];
         if (have && first + touch > FF_TILE_FRAGMENTS) atomicMin(sh_stop, e);
+        uint place = rank;
+        for (uint c = 0u; c < cls; ++c) place += sh_class[c];
+        sh_order[place] = tid;
+        sh_first[tid] = first;
+        sh_cand[tid] = cand;
         barrier();
         uint m = sh_stop;
+        if (tid < 8u) sh_class[tid] = 0u;  // (read before the barrier above; counted again after the next)
+        // This invocation now builds the fragments of entry `e` of the order, from its candidates.
+        e = sh_order[tid];
+        cand = sh_cand[e];
+        first = sh_first[e];
         uvec2 left = uvec2(0u);    // pixels where this entry left a fragment
         uint k = 0u;
-        if (have && e < m) {
+        if (cand != uvec2(0u) && e < m) {
             SegmentRaster r;
             segment_raster(entries[start + b + e].y, r);
             // The caps' bounds: a cap is evaluated only at the pixels it may reach (one or two at a strand's end).
@@ -289,11 +313,8 @@ void main() {
                 }
             }
         }
-        if (e < FF_TILE_BATCH) {
-            sh_first[e] = first;
-            sh_pixels[e] = left;
-        }
-        if (e >= m) behind = uvec2(0u);  // (the next batch takes this entry)
+        sh_pixels[e] = left;
+        if (tid >= m) behind = uvec2(0u);  // (the next batch takes this entry)
         if (behind.x != 0u) atomicOr(sh_behind[0], behind.x);
         if (behind.y != 0u) atomicOr(sh_behind[1], behind.y);
         barrier();
