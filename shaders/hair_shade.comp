@@ -4,6 +4,9 @@
 // tangent averaged over the point's two segments and S_i from the composite shadow buffer (and the
 // deep opacity maps). The strand pass interpolates between a segment's two points, however many
 // screen bands it is drawn in; points the level of detail dropped are not shaded.
+// A tip's last point is shaded in a second run, from a queue of the tip segments: lavapipe runs a branch for a
+// SIMD chunk of 8 invocations whenever one of them takes it, and a tip in about every fourth chunk cost a third
+// of the pass when each segment shaded its own.
 #extension GL_GOOGLE_include_directive : require
 #include "ff_shared.h"
 #include "frame.glsl"
@@ -17,6 +20,7 @@ layout(set = 0, binding = FF_B_SHADE_MATERIALS, std430) readonly buffer Material
 layout(set = 0, binding = FF_B_SHADE_SHADOW, std430) readonly buffer Shadow { float shadow_map[]; };
 layout(set = 0, binding = FF_B_SHADE_OPACITY, std430) readonly buffer Opacity { uint dom[]; };
 layout(set = 0, binding = FF_B_SHADE_INTENSITY, std430) writeonly buffer Intensity { vec4 intensity[]; };
+layout(set = 0, binding = FF_B_SHADE_TIPS, std430) buffer Tips { uint tips[]; };  // FF_TIPS_*
 layout(push_constant) uniform PushBlock { GpuShadePush pc; };  // ff_shared.h
 
 float shadow_texel(uint i) { return shadow_map[i]; }
@@ -26,14 +30,22 @@ uint dom_word(uint i) { return dom[i]; }
 #include "strand_geometry.glsl"
 
 void main() {
-    for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+    const bool first = pc.mode == FF_SHADE_FIRST_POINTS;
+    const uint n = first ? pc.segment_count : min(tips[FF_TIPS_COUNT], pc.tip_capacity);
+    for (uint j = gl_GlobalInvocationID.x; j < n; j += gl_NumWorkGroups.x * FF_LINEAR_GROUP) {
+        uint s = first ? j : tips[FF_TIPS_LIST + j];
         GpuDrawSegment seg = segments[s];
         if (!(uintBitsToFloat(seg.v.w) > 0.0)) continue;  // an empty slot
+        if (first && (seg.v.y & FF_SEG_TIP) != 0u) {
+            uint slot = atomicAdd(tips[FF_TIPS_COUNT], 1u);
+            if (slot < pc.tip_capacity) tips[FF_TIPS_LIST + slot] = s;
+        }
         uint ip, ia, ib, in_;
         draw_points(seg, ip, ia, ib, in_);
         vec3 q = points[ip].xyz, a = points[ia].xyz, b = points[ib].xyz, r = points[in_].xyz;
         GpuHairMaterial m = materials[strand_material[seg.v.y & FF_SEG_STRAND_MASK]];
-        intensity[ia] = vec4(shade_hair(a, tangent(q, a, b), colors[ia].rgb, m), 0.0);
-        if ((seg.v.y & FF_SEG_TIP) != 0u) intensity[ib] = vec4(shade_hair(b, tangent(a, b, r), colors[ib].rgb, m), 0.0);
+        // The first run shades the segment's first point, the second a tip's last.
+        uint i = first ? ia : ib;
+        intensity[i] = vec4(shade_hair(first ? a : b, first ? tangent(q, a, b) : tangent(a, b, r), colors[i].rgb, m), 0.0);
     }
 }

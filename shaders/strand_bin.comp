@@ -6,6 +6,8 @@
 // strand_scan.comp has turned the counts into offsets, FF_BIN_WRITE stores (depth key, segment) at the
 // tile's next slot, for the tiles of the band's rows only (strand_sort.comp then sorts each tile). Both walks make the same decisions (the same
 // code on the same inputs), so a tile's range is filled exactly.
+// A tile whose hairless surface lies wholly in front of the segment (tile_depth.comp) gets no entry: every
+// fragment there would be behind the surface.
 // The key orders the tile's entries front to back: the view depth of the point of the segment nearest
 // the tile's centre (for unsorted blending, the reverse submission order).
 #extension GL_GOOGLE_include_directive : require
@@ -21,6 +23,7 @@ layout(set = 0, binding = FF_B_BINNING_CURSOR, std430) buffer Cursor { uint curs
 layout(set = 0, binding = FF_B_BINNING_ENTRIES, std430) writeonly buffer Entries { uvec2 entries[]; };
 layout(set = 0, binding = FF_B_BINNING_STATS, std430) buffer Stats { uint stats[]; };
 layout(set = 0, binding = FF_B_BINNING_TILE_SETS, std430) buffer TileSets { uint tile_sets[]; };  // FF_TILE_SET_*
+layout(set = 0, binding = FF_B_BINNING_TILE_FAR, std430) readonly buffer TileFar { float tile_far[]; };  // tile_depth.comp
 layout(push_constant) uniform PushBlock { GpuTilePush pc; };
 
 #include "strand_geometry.glsl"
@@ -31,6 +34,15 @@ float segment_distance(vec2 p, vec2 a, vec2 d, float len) {
     vec2 rel = p - a;
     float t = clamp(dot(rel, d), 0.0, len);
     return length(rel - t * d);
+}
+
+// How near the segment's centre line comes to the eye. strand_tile.comp takes a fragment's depth on the
+// centre line, so no fragment of the segment is nearer; the margin covers the two computations' rounding.
+float nearest_depth(vec3 P0, vec3 P1, vec3 eye) {
+    vec3 d = P1 - P0;
+    float l2 = dot(d, d);
+    float t = l2 > 0.0 ? clamp(dot(eye - P0, d) / l2, 0.0, 1.0) : 0.0;
+    return length(P0 + t * d - eye) * (1.0 - 1e-5);
 }
 
 // The write walk's entry for segment s in tile (tx, ty): its depth key at the tile's next slot. e0 = P0 - eye,
@@ -54,7 +66,7 @@ void write_entry(uint s, int tx, int ty, vec3 e0, vec3 dP, vec3 s0, vec3 s1, vec
 // Both walks: the tiles whose centre is within the footprint's reach plus half a tile's diagonal of the
 // centre line. The count walk counts them and leaves the set in tile_sets[s]; the write walk writes them
 // (for the band's rows), from that set where it holds them without building the footprint again.
-void bin_segment(uint s, inout uint dropped) {
+void bin_segment(uint s, inout uint dropped, inout uint occluded) {
     GpuCamera cam = frame.camera;
     if (pc.mode == FF_BIN_WRITE) {
         uint set = tile_sets[s];
@@ -97,12 +109,18 @@ void bin_segment(uint s, inout uint dropped) {
     if (tx0 <= tx1 && ty0 <= ty1) {
         float reach = r.reach + 0.70711 * T;
         vec3 e0 = r.P0.xyz - cam.eye.xyz, dP = r.P1.xyz - r.P0.xyz;
+        float near = nearest_depth(r.P0.xyz, r.P1.xyz, cam.eye.xyz);
         for (int ty = ty0; ty <= ty1; ++ty) {
             for (int tx = tx0; tx <= tx1; ++tx) {
                 vec2 centre = (vec2(tx, ty) + 0.5) * T;
                 if (segment_distance(centre, r.s0.xy, r.a, r.slen) > reach) continue;
+                uint tile = uint(ty) * pc.tiles_x + uint(tx);
+                if (near >= tile_far[tile]) {
+                    if (pc.mode == FF_BIN_COUNT) occluded++;
+                    continue;
+                }
                 if (pc.mode == FF_BIN_COUNT) {
-                    atomicAdd(cursor[uint(ty) * pc.tiles_x + uint(tx)], 1u);
+                    atomicAdd(cursor[tile], 1u);
                     set |= 1u << uint(3 * (ty - ty0) + (tx - tx0));  // (meaningful when compact)
                     continue;
                 }
@@ -117,9 +135,10 @@ void bin_segment(uint s, inout uint dropped) {
 }
 
 void main() {
-    uint dropped = 0u;
+    uint dropped = 0u, occluded = 0u;
     // Grid-stride loop: dispatches are capped at 65535 groups.
     for (uint s = gl_GlobalInvocationID.x; s < pc.segment_count; s += gl_NumWorkGroups.x * FF_LINEAR_GROUP)
-        bin_segment(s, dropped);
+        bin_segment(s, dropped, occluded);
     if (dropped > 0u) atomicAdd(stats[FF_STAT_ENTRY_OVERFLOW], dropped);
+    if (occluded > 0u) atomicAdd(stats[FF_STAT_ENTRIES_OCCLUDED], occluded);
 }

@@ -41,6 +41,7 @@ std::string stats_json(const FrameStats& s) {
         {"hidden", s.hidden},
         {"entry_overflow", s.entry_overflow},
         {"tiles_redone", s.tiles_redone},
+        {"entries_occluded", s.entries_occluded},
         {"device_bytes", s.device_bytes},
         {"device_allocations", s.device_allocations},
         {"lod",

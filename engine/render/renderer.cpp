@@ -80,7 +80,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
         FF_TRY(tiles, TilePass::create(ctx, w, h, settings.fragment_budget, slots));
         r->tiles_ = std::move(tiles);
     }
-    if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count); !ok) return std::unexpected(ok.error());
+    if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count, r->gpu_->strand_count); !ok) return std::unexpected(ok.error());
     if (settings.lod) {
         FF_TRY(lod, LodPass::create(ctx, *r->gpu_));
         r->lod_ = std::move(lod);
@@ -227,7 +227,7 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
     // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit.
     if (tiles_)
         steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
-                             tiles_->record_count(cmd, frame_, *gpu_, hair_list(), hair_method());
+                             tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
                          }});
     return steps;
 }
@@ -508,6 +508,7 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             s.hidden = c[FF_STAT_HIDDEN];
             s.entry_overflow = c[FF_STAT_ENTRY_OVERFLOW];
             s.tiles_redone = c[FF_STAT_TILES_REDONE];
+            s.entries_occluded = c[FF_STAT_ENTRIES_OCCLUDED];
             s.pool_bytes = tiles_->entries.size;
             s.visibility_bytes = tiles_->bytes();
         } else {

@@ -101,6 +101,7 @@ struct FrameStats {
     uint64_t hidden = 0;                 // mask: fragments whose samples were all covered already
     uint64_t entry_overflow = 0;         // entries dropped: one tile row exceeded the entry buffer
     uint64_t tiles_redone = 0;           // tiles that needed more than their sorted front entries (resolved twice)
+    uint64_t entries_occluded = 0;       // (segment, tile) pairs not binned: wholly behind the tile's hairless surface
     uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
     uint64_t device_bytes = 0;           // device memory held by the context at the frame's end (all buffers, images)
     uint32_t device_allocations = 0;     // and in how many allocations

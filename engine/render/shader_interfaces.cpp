@@ -32,6 +32,7 @@ const vk::ShaderInterface shadow_composite{"shadow_composite.comp", layout(FF_BI
                                            sizeof(gpu::GpuCompositePush)};
 const vk::ShaderInterface strand{"strand.comp", layout(FF_BINDINGS_STRAND, true), sizeof(gpu::GpuStrandPush)};
 const vk::ShaderInterface strand_bin{"strand_bin.comp", layout(FF_BINDINGS_BINNING, true), sizeof(gpu::GpuTilePush)};
+const vk::ShaderInterface tile_depth{"tile_depth.comp", layout(FF_BINDINGS_TILE_DEPTH, true), sizeof(gpu::GpuTilePush)};
 const vk::ShaderInterface strand_scan{"strand_scan.comp", layout(FF_BINDINGS_SCAN, false), sizeof(gpu::GpuTilePush)};
 const vk::ShaderInterface strand_sort{"strand_sort.comp", layout(FF_BINDINGS_SORT, false), sizeof(gpu::GpuTilePush)};
 const vk::ShaderInterface strand_tile{"strand_tile.comp", layout(FF_BINDINGS_TILE, true), sizeof(gpu::GpuTilePush)};
@@ -39,7 +40,7 @@ const vk::ShaderInterface strand_tile{"strand_tile.comp", layout(FF_BINDINGS_TIL
 const std::vector<const vk::ShaderInterface*>& all() {
     static const std::vector<const vk::ShaderInterface*> list = {
         &surface_bvh, &surface_rq, &hair_shade, &lod, &raytrace, &resolve, &shadow_mesh, &shadow_hair,
-        &shadow_composite, &strand, &strand_bin, &strand_scan, &strand_sort, &strand_tile};
+        &shadow_composite, &strand, &strand_bin, &tile_depth, &strand_scan, &strand_sort, &strand_tile};
     return list;
 }
 

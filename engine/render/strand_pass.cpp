@@ -34,10 +34,18 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     return p;
 }
 
-Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points) {
+Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands) {
+    const VkDeviceSize range = ctx.properties.limits.maxStorageBufferRange;
+    VkDeviceSize tip_bytes = (VkDeviceSize(FF_TIPS_LIST) + strands) * 4;
+    if (tips.size < tip_bytes) {
+        if (tip_bytes > range)
+            return fail("hair: " + std::to_string(strands) + " strands need more shading memory than one storage buffer holds");
+        FF_TRY(t, vk::Buffer::create(ctx, tip_bytes, 0, vk::Memory::gpu, "strand tip queue"));
+        tips = std::move(t);
+    }
     VkDeviceSize need = std::max<VkDeviceSize>(VkDeviceSize(points) * 16, 16);
     if (intensity.size >= need) return {};
-    if (need > ctx.properties.limits.maxStorageBufferRange)
+    if (need > range)
         return fail("hair: " + std::to_string(points) + " points need more shading memory than one storage buffer holds");
     FF_TRY(b, vk::Buffer::create(ctx, need, 0, vk::Memory::gpu, "strand intensities"));
     intensity = std::move(b);
@@ -48,13 +56,23 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
                                 const DrawList& list, const vk::Buffer& shadow, const vk::Buffer& opacity) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
+    // A strand has one tip segment in any draw list: the queue holds every tip.
+    const uint32_t tip_capacity = uint32_t(tips.size / 4 - FF_TIPS_LIST);
+    FF_CHECK(tip_capacity >= scene.strand_count);
+    vkCmdFillBuffer(cmd, tips.handle, FF_TIPS_COUNT * 4, 4, 0);
+    vk::barrier(cmd);
     using vk::at;
     shade_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_SHADE_POINTS, &scene.points), at(FF_B_SHADE_COLORS, &scene.colors),
                       at(FF_B_SHADE_SEGMENTS, &list.segments), at(FF_B_SHADE_STRAND_MAT, &scene.strand_material),
                       at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow),
-                      at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity)});
-    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count});
-    vkCmdDispatch(cmd, std::min<uint32_t>((scene.segment_count + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 65535u), 1, 1);
+                      at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity),
+                      at(FF_B_SHADE_TIPS, &tips)});
+    auto groups = [](uint32_t n) { return std::clamp<uint32_t>((n + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 1u, 65535u); };
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity});
+    vkCmdDispatch(cmd, groups(scene.segment_count), 1, 1);
+    vk::barrier(cmd);  // the tips' run reads the queue
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity});
+    vkCmdDispatch(cmd, groups(scene.strand_count), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
 }
 

@@ -23,7 +23,7 @@ public:
                      uint32_t method);  // FF_HAIR_*
 
     // Makes room for the per-point intensities of a scene with this many points.
-    Result<void> reserve_points(vk::Context& ctx, uint32_t points);
+    Result<void> reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands);
     // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
     // shadow, opacity: the composite shadow buffers and deep opacity maps (ShadowPass's).
     void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
@@ -31,6 +31,7 @@ public:
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)
+    vk::Buffer tips;                 // the shading's tip queue (ff_shared.h FF_TIPS_*), a slot per strand
     uint32_t capacity = 0;           // nodes
     uint32_t width = 0, height = 0, max_bands = 0;
 

@@ -14,7 +14,7 @@ void TilePass::bind_bin(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuS
     bin_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_BINNING_POINTS, &scene.points),
                     at(FF_B_BINNING_SEGMENTS, &list.segments), at(FF_B_BINNING_CURSOR, &cursor_or_counts),
                     at(FF_B_BINNING_ENTRIES, &entries), at(FF_B_BINNING_STATS, &stats),
-                    at(FF_B_BINNING_TILE_SETS, &tile_sets)});
+                    at(FF_B_BINNING_TILE_SETS, &tile_sets), at(FF_B_BINNING_TILE_FAR, &tile_far)});
 }
 
 Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
@@ -32,6 +32,8 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     FF_TRY(c, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry counts"));
     FF_TRY(o, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry offsets"));
     FF_TRY(u, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile entry cursors"));
+    FF_TRY(far, vk::Buffer::create(ctx, tiles * 4, 0, vk::Memory::gpu, "tile hairless depths"));
+    p.tile_far = std::move(far);
     FF_TRY(r, vk::Buffer::create(ctx, uint64_t(p.tiles_y) * 4, 0, vk::Memory::host, "tile row totals"));
     FF_TRY(e, vk::Buffer::create(ctx, 4096 * sizeof(glm::uvec2), 0, vk::Memory::gpu, "tile entries"));
     FF_TRY(s, vk::Buffer::create(ctx, FF_STAT_COUNT * 4, 0, vk::Memory::host, "tile statistics"));
@@ -57,6 +59,8 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
     FF_TRY(sort_redo, vk::Pipeline::compute(ctx, shaders::strand_sort, {1u}));  // one listed tile per group
     p.sort_redo_ = std::move(sort_redo);
     p.sort_ = std::move(sort);
+    FF_TRY(depth, vk::Pipeline::compute(ctx, shaders::tile_depth));
+    p.depth_ = std::move(depth);
     FF_TRY(scan, vk::Pipeline::compute(ctx, shaders::strand_scan));
     FF_TRY(tile, vk::Pipeline::compute(ctx, shaders::strand_tile));
     p.bin_ = std::move(bin);
@@ -67,7 +71,7 @@ Result<TilePass> TilePass::create(vk::Context& ctx, uint32_t width, uint32_t hei
 
 uint64_t TilePass::bytes() const {
     return counts.size + offsets.size + cursor.size + row_ends.size + entries.size + stats.size + redo.size +
-           tile_sets.size;
+           tile_sets.size + tile_far.size;
 }
 
 gpu::GpuTilePush TilePass::push_for(const DrawList* list, uint32_t method) const {
@@ -86,13 +90,19 @@ static uint32_t linear_groups(uint32_t n) {
 }
 
 void TilePass::record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
-                            uint32_t method) {
+                            const vk::Buffer& surface_depth, uint32_t method) {
     vkCmdFillBuffer(cmd, counts.handle, 0, counts.size, 0);
     vkCmdFillBuffer(cmd, stats.handle, 0, stats.size, 0);
     gpu::GpuTilePush push = push_for(list, method);
     vk::barrier(cmd);
     push.mode = FF_BIN_COUNT;
     if (list && list->capacity_segments > 0) {
+        using vk::at;
+        depth_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_TILE_DEPTH_SURF_DEPTH, &surface_depth),
+                          at(FF_B_TILE_DEPTH_FAR, &tile_far)});
+        depth_.push(cmd, push);
+        vkCmdDispatch(cmd, linear_groups(tiles_x * tiles_y), 1, 1);
+        vk::barrier(cmd);  // the count and write walks read the tiles' depths
         bind_bin(cmd, frame, scene, *list, counts);
         bin_.push(cmd, push);
         vkCmdDispatch(cmd, linear_groups(list->capacity_segments), 1, 1);

@@ -28,9 +28,10 @@ public:
     static Result<TilePass> create(vk::Context& ctx, uint32_t width, uint32_t height, uint64_t budget_bytes,
                                    uint32_t segments);
 
-    // Clears the counters and counts every tile's entries (list nullptr: no hair, every tile empty).
+    // Clears the counters, takes each tile's farthest hairless depth and counts every tile's entries (list
+    // nullptr: no hair, every tile empty).
     void record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
-                      uint32_t method);
+                      const vk::Buffer& surface_depth, uint32_t method);
     // After record_count's submission: bands whose entries fit, growing the entry buffer as needed.
     Result<std::vector<TileBand>> plan(vk::Context& ctx);
     // Per band: bins the band's rows (a no-op without hair), sorts each of its tiles front to back
@@ -54,6 +55,7 @@ public:
     uint64_t budget_entries = 0;  // the most entries the budget allows
     vk::Buffer counts, offsets, cursor, row_ends, entries, stats;
     vk::Buffer tile_sets;  // per draw-list slot, the count walk's tiles (ff_shared.h FF_TILE_SET_*)
+    vk::Buffer tile_far;   // per tile, the farthest hairless depth of its pixels (tile_depth.comp)
     vk::Buffer redo;  // the tiles to resolve again (ff_shared.h FF_TILES_*): dispatch arguments, then the list
 
 private:
@@ -61,7 +63,7 @@ private:
                   const vk::Buffer& cursor_or_counts);
     gpu::GpuTilePush push_for(const DrawList* list, uint32_t method) const;
     gpu::GpuTilePush band_push(const DrawList* list, const TileBand& band, uint32_t method) const;
-    vk::Pipeline bin_, scan_, tile_, sort_, sort_redo_;
+    vk::Pipeline depth_, bin_, scan_, tile_, sort_, sort_redo_;
 };
 
 }  // namespace ff

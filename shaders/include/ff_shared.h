@@ -177,6 +177,7 @@ FF_STRUCT(GpuFragment) {
 #define FF_STAT_HIDDEN 10        // tiles, mask visibility: fragments whose samples were all covered already
 #define FF_STAT_ENTRY_OVERFLOW 11 // tiles: entries dropped because one tile row exceeded the entry buffer
 #define FF_STAT_TILES_REDONE 12  // tiles: tiles that needed more than their sorted prefix (resolved twice)
+#define FF_STAT_ENTRIES_OCCLUDED 13 // tiles: (segment, tile) pairs not binned, the segment wholly behind the tile's hairless surface
 #define FF_STAT_COUNT 16
 
 // Tiled strand visibility (strand_bin.comp, strand_scan.comp, strand_tile.comp; README "Strand
@@ -223,7 +224,7 @@ FF_STRUCT(GpuFragment) {
 uint tile_prefix(uint n, uint prefix) { return prefix == 0u || n <= 2u * prefix ? n : prefix; }
 #endif
 
-// Push constants of the tiled passes (strand_bin, strand_scan, strand_sort, strand_tile).
+// Push constants of the tiled passes (tile_depth, strand_bin, strand_scan, strand_sort, strand_tile).
 FF_STRUCT(GpuTilePush) {
     uint segment_count;  // draw-list slots
     uint tiles_x;
@@ -270,9 +271,18 @@ FF_STRUCT(GpuTilePush) {
 #define FF_B_SHADE_SHADOW 6
 #define FF_B_SHADE_OPACITY 7
 #define FF_B_SHADE_INTENSITY 8
-#define FF_BINDINGS_SHADE 9
+#define FF_B_SHADE_TIPS 9
+#define FF_BINDINGS_SHADE 10
+// hair_shade.comp runs twice: every drawn segment's first point, queueing the tip segments; then the queued tips'
+// last points. The tip queue: its count at FF_TIPS_COUNT, then the queued draw-list slots.
+#define FF_SHADE_FIRST_POINTS 0u
+#define FF_SHADE_TIPS 1u
+#define FF_TIPS_COUNT 0u
+#define FF_TIPS_LIST 1u
 FF_PUSH(GpuShadePush) {
     uint segment_count;  // draw-list slots
+    uint mode;           // FF_SHADE_*
+    uint tip_capacity;   // slots of the tip queue (at least the scene's strands: a strand has one tip)
 };
 
 // lod.comp
@@ -380,7 +390,7 @@ FF_PUSH(GpuStrandPush) {
     uint method;        // FF_HAIR_*
 };
 
-// The tiled passes; all four take GpuTilePush.
+// The tiled passes; all five take GpuTilePush.
 // strand_bin.comp
 #define FF_B_BINNING_POINTS 1
 #define FF_B_BINNING_SEGMENTS 2
@@ -388,7 +398,12 @@ FF_PUSH(GpuStrandPush) {
 #define FF_B_BINNING_ENTRIES 4
 #define FF_B_BINNING_STATS 5
 #define FF_B_BINNING_TILE_SETS 6
-#define FF_BINDINGS_BINNING 7
+#define FF_B_BINNING_TILE_FAR 7
+#define FF_BINDINGS_BINNING 8
+// tile_depth.comp
+#define FF_B_TILE_DEPTH_SURF_DEPTH 1
+#define FF_B_TILE_DEPTH_FAR 2
+#define FF_BINDINGS_TILE_DEPTH 3
 // strand_scan.comp (no frame constants)
 #define FF_B_SCAN_COUNTS 0
 #define FF_B_SCAN_OFFSETS 1
@@ -435,7 +450,7 @@ static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
 // The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
 // SPIR-V by ff_check_shaders).
-static_assert(sizeof(GpuShadePush) == 4 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuShadePush) == 12 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
 static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
 static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
 static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);
