@@ -251,6 +251,49 @@ TEST_F(Visibility_, SortedFrontRunningOutIsInvisible) {
     }
 }
 
+// Binning leaves out a tile whose hairless surface lies wholly in front of a segment (tile_depth.comp): strands
+// behind an opaque wall over the left half of the image make no entries there, and nothing shows it. The image is
+// the one without those strands, exactly; strands in front of the wall, and one passing from behind it into the
+// open, are resolved as the lists (which bin nothing) resolve them.
+TEST_F(Visibility_, HairBehindTheSurfaceIsNotBinned) {
+    Mesh wall;  // x in [-W/2 - 2, 0] (pixel columns 0..15: tiles 0 and 1), facing the eye at z = 5
+    const float x0 = column_x(-2.0f), x1 = column_x(16.0f), y0 = -0.5f * H - 2.0f, y1 = 0.5f * H + 2.0f;
+    wall.positions = {{x0, y0, 5.0f}, {x1, y0, 5.0f}, {x1, y1, 5.0f}, {x0, y1, 5.0f}};
+    wall.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+    wall.indices = {0, 1, 2, 0, 2, 3};
+    wall.color = glm::vec3(0.4f, 0.5f, 0.6f);
+    GeoBuilder seen;
+    seen.mesh(wall);
+    uint32_t m = seen.material(glm::vec3(0.9f, 0.7f, 0.3f));
+    vertical(seen, column_x(20.4f), 0.0f, 0.7f, m);  // in the open
+    vertical(seen, column_x(6.6f), 10.0f, 0.7f, m);  // in front of the wall
+    seen.strand(test::line({column_x(3.0f), 4.0f, 0.0f}, {column_x(28.0f), -6.0f, 0.0f}, 6), 0.6f, glm::vec3(1.0f),
+                0.0f, m);  // from behind the wall into the open
+    GeoBuilder all = seen;
+    for (float x : {2.3f, 5.5f, 9.1f, 12.7f}) vertical(all, column_x(x), 0.0f, 0.5f, m);  // wholly behind the wall
+    Scene s = matte_scene(test::square_camera(W, H, float(W)));
+    for (Visibility v : {Visibility::mask, Visibility::independent}) {
+        for (Method meth : {Method::blend, Method::unsorted, Method::zbuffer, Method::wboit}) {
+            FrameStats st_all, st_seen;
+            const FrameImage a = render(s, all.g, with(v, meth), &st_all);
+            const FrameImage b = render(s, seen.g, with(v, meth), &st_seen);
+            EXPECT_EQ(max_difference(a, b), 0.0) << "visibility " << int(v) << " method " << int(meth);
+            EXPECT_EQ(st_all.tile_entries, st_seen.tile_entries) << "the hidden strands make no entries";
+            EXPECT_GT(st_all.entries_occluded, st_seen.entries_occluded);
+            EXPECT_GT(st_seen.entries_occluded, 0u) << "the crossing strand's tiles behind the wall";
+            if (v == Visibility::independent) {
+                const bool stops = meth == Method::blend || meth == Method::unsorted;
+                const FrameImage lists = render(s, all.g, with(Visibility::lists, meth));
+                EXPECT_LT(max_difference(a, lists), stops ? FF_TILE_DONE_T + 1e-4 : 1e-4)
+                    << "method " << int(meth) << " " << test::dump_images("occluded_" + std::to_string(int(meth)), a, &lists);
+            }
+        }
+    }
+    // The strand in front of the wall is drawn over it.
+    const FrameImage a = render(s, all.g, with(Visibility::mask));
+    EXPECT_GT(px(a, 6, 16).r, 0.3f + px(a, 1, 16).r) << "strand colour, not the wall's";
+}
+
 // A budget far below the frame's entries: the frame runs in bands of tile rows, with the same image;
 // a row that alone exceeds the buffer drops entries, counted, without writing out of bounds (the
 // validation layer watches).
