@@ -18,6 +18,8 @@ layout(set = 0, binding = FF_B_SURFACE_SHADOW, std430) readonly buffer Shadow { 
 layout(set = 0, binding = FF_B_SURFACE_OUT_COLOR, std430) writeonly buffer OutColor { vec4 out_color[]; };
 layout(set = 0, binding = FF_B_SURFACE_OUT_DEPTH, std430) writeonly buffer OutDepth { float out_depth[]; };
 layout(set = 0, binding = FF_B_SURFACE_OPACITY, std430) readonly buffer Opacity { uint dom[]; };
+layout(set = 0, binding = FF_B_SURFACE_EDGES, std430) readonly buffer Edges { uint edges[]; };  // surface_edges.comp
+layout(push_constant) uniform PushBlock { GpuSurfacePush pc; };
 
 float shadow_texel(uint i) { return shadow_map[i]; }
 uint dom_word(uint i) { return dom[i]; }
@@ -74,10 +76,17 @@ vec3 shade_surface(vec3 p, vec3 n, vec3 albedo) {
 }
 
 void main() {
-    uvec2 px = gl_GlobalInvocationID.xy;
     GpuCamera cam = frame.camera;
+    uvec2 px = gl_GlobalInvocationID.xy;
+    if (pc.mode == FF_SURFACE_LISTED) {
+        // Listed pixel j: workgroup (j / 64 % FF_REDO_ROW, j / 64 / FF_REDO_ROW), invocation j % 64.
+        uint j = (gl_WorkGroupID.y * FF_REDO_ROW + gl_WorkGroupID.x) * (FF_TILE_X * FF_TILE_Y) + gl_LocalInvocationIndex;
+        if (j >= edges[FF_EDGES_COUNT]) return;
+        uint listed = edges[FF_EDGES_LIST + j];
+        px = uvec2(listed % cam.size.x, listed / cam.size.x);
+    }
     if (px.x >= cam.size.x || px.y >= cam.size.y) return;
-    uint spp = max(frame.counts.w, 1u);
+    uint spp = max(pc.spp, 1u);
     vec3 sum = vec3(0.0);
     float hits = 0.0;
     float nearest = uintBitsToFloat(0x7f800000u);

@@ -42,6 +42,7 @@ std::string stats_json(const FrameStats& s) {
         {"entry_overflow", s.entry_overflow},
         {"tiles_redone", s.tiles_redone},
         {"entries_occluded", s.entries_occluded},
+        {"surface_refined", s.surface_refined},
         {"device_bytes", s.device_bytes},
         {"device_allocations", s.device_allocations},
         {"lod",

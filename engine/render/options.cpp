@@ -153,6 +153,10 @@ std::vector<SettingOption> make_table() {
                             ", a square (1, 4, 9, 16, ...)"));
     t.push_back(uint_option("--surface-spp", "N", &RenderSettings::surface_spp, 1, 32,
                             "blend method: surface samples per pixel per axis (default 1)"));
+    t.push_back(choice_option("--surface-aa", "WHERE", &RenderSettings::surface_aa,
+                              {{"edges", SurfaceAa::edges}, {"all", SurfaceAa::all}},
+                              "pixels that get the --surface-spp samples: edges (default: those whose one\n"
+                              "sample differs from a neighbour's in coverage, colour or depth) or all"));
     t.push_back(choice_option("--visibility", "V", &RenderSettings::visibility,
                               {{"mask", Visibility::mask}, {"independent", Visibility::independent}, {"lists", Visibility::lists}},
                               "lists (default: per-pixel linked lists sorted back to front, Eq. 13.5),\n"

@@ -70,7 +70,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
     FF_TRY(shadow, ShadowPass::create(ctx, settings.shadow_res, hair_map_res(settings),
                                       uint32_t(std::max<size_t>(scene.lights.size(), 1)), dom ? settings.dom_layers : 0));
     r->shadow_ = std::move(shadow);
-    FF_TRY(surface, SurfacePass::create(ctx, rq));
+    FF_TRY(surface, SurfacePass::create(ctx, rq, w, h));
     r->surface_ = std::move(surface);
     const bool lists = settings.visibility == Visibility::lists;
     FF_TRY(strands, StrandPass::create(ctx, w, h, settings.fragment_budget, h, lists));
@@ -214,7 +214,7 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
     }
     steps.push_back({"surface", [this, w, h](VkCommandBuffer cmd) {
                          surface_.record(cmd, frame_, *gpu_, shadow_.composite, shadow_.opacity, surface_color_,
-                                         surface_depth_, w, h);
+                                         surface_depth_, w, h, std::max(settings_.surface_spp, 1u), settings_.surface_aa);
                      }});
     if (settings_.hair) {
         if (lod_)
@@ -484,6 +484,7 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             case Visibility::independent: s.visibility = "independent"; break;
             case Visibility::lists: s.visibility = "lists"; break;
         }
+        if (settings_.method != Method::raytrace) s.surface_refined = surface_.refined_pixels();
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
             s.lod_strands = c.strands;

@@ -28,6 +28,9 @@ enum class Method { blend, unsorted, zbuffer, wboit, raytrace };
 // (the seed's Eq. 13.5). lists: the seed pipeline as first built, per-pixel linked lists sorted and
 // blended back to front (Eq. 13.5; the baseline).
 enum class Visibility { mask, independent, lists };
+// Which pixels the surface pass samples surface_spp x surface_spp times: those at an edge of the one-sample
+// image, or all.
+enum class SurfaceAa { edges, all };
 
 struct RenderSettings {
     Method method = Method::blend;
@@ -36,6 +39,7 @@ struct RenderSettings {
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
+    SurfaceAa surface_aa = SurfaceAa::edges;
     Visibility visibility = Visibility::lists;  // the fastest but on the densest scenes, measured (README "Strand visibility")
     uint32_t max_per_pixel = 32;     // lists: fragments sorted exactly per pixel (1..128), farther ones merged;
                                      // independent: fragments blended exactly (front to back), the rest merged;
@@ -101,6 +105,7 @@ struct FrameStats {
     uint64_t hidden = 0;                 // mask: fragments whose samples were all covered already
     uint64_t entry_overflow = 0;         // entries dropped: one tile row exceeded the entry buffer
     uint64_t tiles_redone = 0;           // tiles that needed more than their sorted front entries (resolved twice)
+    uint64_t surface_refined = 0;        // pixels the surface pass supersampled (--surface-spp, --surface-aa)
     uint64_t entries_occluded = 0;       // (segment, tile) pairs not binned: wholly behind the tile's hairless surface
     uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
     uint64_t device_bytes = 0;           // device memory held by the context at the frame's end (all buffers, images)

@@ -17,8 +17,11 @@ std::vector<VkDescriptorType> layout(uint32_t count, bool frame, int tlas = -1) 
 
 }  // namespace
 
-const vk::ShaderInterface surface_bvh{"surface_bvh.comp", layout(FF_BINDINGS_SURFACE_BVH, true), 0};
-const vk::ShaderInterface surface_rq{"surface_rq.comp", layout(FF_BINDINGS_SURFACE_RQ, true, FF_B_SURFACE_TLAS), 0};
+const vk::ShaderInterface surface_bvh{"surface_bvh.comp", layout(FF_BINDINGS_SURFACE_BVH, true),
+                                     sizeof(gpu::GpuSurfacePush)};
+const vk::ShaderInterface surface_rq{"surface_rq.comp", layout(FF_BINDINGS_SURFACE_RQ, true, FF_B_SURFACE_TLAS),
+                                    sizeof(gpu::GpuSurfacePush)};
+const vk::ShaderInterface surface_edges{"surface_edges.comp", layout(FF_BINDINGS_EDGES, true), 0};
 const vk::ShaderInterface hair_shade{"hair_shade.comp", layout(FF_BINDINGS_SHADE, true), sizeof(gpu::GpuShadePush)};
 const vk::ShaderInterface lod{"lod.comp", layout(FF_BINDINGS_LOD, true), sizeof(gpu::GpuLodPush)};
 const vk::ShaderInterface raytrace{"raytrace.comp", layout(FF_BINDINGS_RT, true), sizeof(gpu::GpuRaytracePush)};
@@ -39,7 +42,7 @@ const vk::ShaderInterface strand_tile{"strand_tile.comp", layout(FF_BINDINGS_TIL
 
 const std::vector<const vk::ShaderInterface*>& all() {
     static const std::vector<const vk::ShaderInterface*> list = {
-        &surface_bvh, &surface_rq, &hair_shade, &lod, &raytrace, &resolve, &shadow_mesh, &shadow_hair,
+        &surface_bvh, &surface_rq, &surface_edges, &hair_shade, &lod, &raytrace, &resolve, &shadow_mesh, &shadow_hair,
         &shadow_composite, &strand, &strand_bin, &tile_depth, &strand_scan, &strand_sort, &strand_tile};
     return list;
 }

@@ -9,7 +9,7 @@
 
 namespace ff::shaders {
 
-extern const vk::ShaderInterface surface_bvh, surface_rq, hair_shade, lod, raytrace, resolve, shadow_mesh,
+extern const vk::ShaderInterface surface_bvh, surface_rq, surface_edges, hair_shade, lod, raytrace, resolve, shadow_mesh,
     shadow_hair, shadow_composite, strand, strand_bin, tile_depth, strand_scan, strand_sort, strand_tile;
 extern const char* const shadow_mesh_frag;  // shadow_mesh's fragment stage (it binds nothing)
 

@@ -258,9 +258,31 @@ FF_STRUCT(GpuTilePush) {
 #define FF_B_SURFACE_OUT_COLOR 7
 #define FF_B_SURFACE_OUT_DEPTH 8
 #define FF_B_SURFACE_OPACITY 9
-#define FF_B_SURFACE_TLAS 10
-#define FF_BINDINGS_SURFACE_BVH 10
-#define FF_BINDINGS_SURFACE_RQ 11
+#define FF_B_SURFACE_EDGES 10
+#define FF_B_SURFACE_TLAS 11
+#define FF_BINDINGS_SURFACE_BVH 11
+#define FF_BINDINGS_SURFACE_RQ 12
+// The surface pass samples every pixel (FF_SURFACE_EVERY_PIXEL) or the pixels surface_edges.comp listed
+// (FF_SURFACE_LISTED), spp x spp times each.
+#define FF_SURFACE_EVERY_PIXEL 0u
+#define FF_SURFACE_LISTED 1u
+FF_PUSH(GpuSurfacePush) {
+    uint mode;  // FF_SURFACE_*
+    uint spp;   // samples per pixel per axis
+};
+// surface_edges.comp: the pixels whose one-sample neighbourhood shows an edge, for the surface pass to
+// supersample. The list buffer: indirect dispatch arguments (x, y, 1) for one workgroup of FF_TILE_X x FF_TILE_Y
+// per that many listed pixels (x at most FF_REDO_ROW), the listed count, then the listed pixel indices.
+#define FF_B_EDGES_COLOR 1
+#define FF_B_EDGES_DEPTH 2
+#define FF_B_EDGES_LIST 3
+#define FF_BINDINGS_EDGES 4
+#define FF_EDGES_COUNT 3u
+#define FF_EDGES_LIST 4u
+// An edge: coverage or colour (linear, any channel) differing from a 4-neighbour's by more than this, or depths
+// differing by more than FF_EDGE_DEPTH of the nearer.
+#define FF_EDGE_CONTRAST (1.0 / 64.0)
+#define FF_EDGE_DEPTH 0.02
 
 // hair_shade.comp
 #define FF_B_SHADE_POINTS 1
@@ -450,7 +472,7 @@ static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
 // The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
 // SPIR-V by ff_check_shaders).
-static_assert(sizeof(GpuShadePush) == 12 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuShadePush) == 12 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
 static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
 static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
 static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);

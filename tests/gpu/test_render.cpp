@@ -603,6 +603,61 @@ TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
     if (HasFailure()) std::printf("images in %s\n", dump_images("RenderSurfacePathsAgree", a, &c).c_str());
 }
 
+// Surface supersampling at edges only (surface_edges.comp): a red sphere on a grey plane, in front of the
+// background, with a hard spot light. Every pixel the full 4x4 supersampling leaves partly covered (the
+// sphere's and the plane's silhouettes against the background) is an edge pixel and gets exactly the full
+// image's samples; the pixels left at one sample are those with a uniform neighbourhood, and differ from the
+// full image by little; and they are most of the image.
+class SurfaceEdges : public GpuTest {};
+
+TEST_F(SurfaceEdges, RefinedWhereTheFullSupersamplingDiffers) {
+    Scene s;
+    s.camera.eye = glm::vec3(0.0f, 1.2f, 4.0f);
+    s.camera.target = glm::vec3(0.0f, 0.5f, 0.0f);
+    s.camera.width = 160;
+    s.camera.height = 120;
+    s.background = glm::vec4(0.0f);
+    s.ambient = glm::vec3(0.05f);
+    LightDesc key;
+    key.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, -0.5f));
+    s.lights = {key};
+    GeoBuilder b;
+    Mesh plane = make_plane({3.0f, 3.0f});
+    b.mesh(plane);
+    Mesh sphere = make_sphere(0.5f, 48);
+    sphere.color = glm::vec3(0.9f, 0.3f, 0.2f);
+    apply_placement(sphere, 1.0f, glm::vec3(0.0f, 0.5f, 0.0f));
+    b.mesh(sphere);
+    RenderSettings one = fast_settings(), edges = fast_settings(), all = fast_settings();
+    edges.surface_spp = all.surface_spp = 4;
+    all.surface_aa = SurfaceAa::all;
+    FrameStats st_one, st_edges, st_all;
+    const FrameImage a1 = render(s, b.g, one, &st_one), ae = render(s, b.g, edges, &st_edges),
+                     aa = render(s, b.g, all, &st_all);
+    const size_t pixels = size_t(s.camera.width) * s.camera.height;
+    EXPECT_EQ(st_one.surface_refined, 0u);
+    EXPECT_EQ(st_all.surface_refined, pixels);
+    size_t partial = 0, same_as_one = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < pixels; ++i) {
+        const glm::vec4 e = ae.rgba[i], f = aa.rgba[i];
+        if (f.a > 0.01f && f.a < 0.99f) {
+            ++partial;
+            EXPECT_EQ(e, f) << "pixel " << i % s.camera.width << ", " << i / s.camera.width << " (a silhouette)";
+        }
+        if (e == a1.rgba[i]) {
+            ++same_as_one;
+            for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(e[c] - f[c])));
+        }
+    }
+    EXPECT_GT(partial, 100u) << "the silhouettes cross the image";
+    EXPECT_GE(st_edges.surface_refined, partial);
+    EXPECT_LT(st_edges.surface_refined, pixels / 5) << "edges are a small part of the image";
+    EXPECT_GE(same_as_one, pixels - st_edges.surface_refined);
+    EXPECT_LT(worst, 0.03) << "a one-sample pixel with a uniform neighbourhood against its 16 samples";
+    if (HasFailure()) std::printf("images in %s\n", dump_images("SurfaceEdges", ae, &aa).c_str());
+}
+
 // The per-pixel lists: 400 single-segment strands (no joints, so no two fragments share a depth and the kept
 // set is unique) over a 64x64 image: ~50k fragments against a 64 KiB pool (4096 fragments) and lists longer
 // than 4.
