@@ -17,7 +17,7 @@ const std::vector<std::string> probes = {"0", "1", "2", "3", "4", "5", "9", "15"
                                          "129", "1024", "1025", "16384", "16385", "4294967295", "4294967296", "-1",
                                          "0.5", "1.5", "0.25", "1e-30", "1e30", "inf", "nan", "", "abc", "on", "off",
                                          "auto", "bvh", "rayquery", "blend", "unsorted", "zbuffer", "wboit",
-                                         "raytrace", "mask", "independent", "lists", "binary", "dom", "none"};
+                                         "raytrace", "mask", "independent", "lists", "binary", "dom", "none", "edges", "all"};
 
 }  // namespace
 
