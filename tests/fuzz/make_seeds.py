@@ -364,6 +364,7 @@ def options_seeds():
                                                    "--slurm-array", "-o", "out.%04d.exr"))
     put("corpus", "options", "deep.args", args("--frame-range", "7", "--deep", "-o", "deep.exr"))
     put("corpus", "options", "aovs.args", args("--aovs", "-o", "layers.exr", "--max-per-pixel", "4"))
+    put("corpus", "options", "surface_aa.args", args("--surface-spp", "3", "--surface-aa", "edges", "--surface-aa", "all"))
     # Each must be refused with one clean line.
     put("regressions", "options", "unknown_ansi.args", args("--\x1b[2Jgone\nnext"))
     put("regressions", "options", "value_missing.args", args("--width"))
