@@ -18,8 +18,8 @@ public:
     void record(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const vk::Buffer& shadow,
                 const vk::Buffer& opacity, const vk::Buffer& color, const vk::Buffer& depth, uint32_t width,
                 uint32_t height, uint32_t spp, SurfaceAa aa);
-    // After the frame: the pixels the last frame supersampled (all of them with SurfaceAa::all or spp > 1 and
-    // none with spp 1).
+    // After the frame's submission: the pixels its surface pass sampled spp x spp times (the listed edge pixels;
+    // every pixel with SurfaceAa::all; none with spp 1).
     uint64_t refined_pixels() const;
     bool ray_query = false;
 
