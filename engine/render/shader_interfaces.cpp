@@ -1,5 +1,7 @@
 #include "render/shader_interfaces.h"
 
+#include <algorithm>
+
 #include "ff_shared.h"
 
 namespace ff::shaders {
@@ -45,6 +47,10 @@ const std::vector<const vk::ShaderInterface*>& all() {
         &surface_bvh, &surface_rq, &surface_edges, &hair_shade, &lod, &raytrace, &resolve, &shadow_mesh, &shadow_hair,
         &shadow_composite, &strand, &strand_bin, &tile_depth, &strand_scan, &strand_sort, &strand_tile};
     return list;
+}
+
+uint32_t linear_groups(uint32_t n) {
+    return std::clamp<uint32_t>((n + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 1u, 65535u);
 }
 
 }  // namespace ff::shaders

@@ -16,4 +16,8 @@ extern const char* const shadow_mesh_frag;  // shadow_mesh's fragment stage (it 
 // All of the above, for the build-time check.
 const std::vector<const vk::ShaderInterface*>& all();
 
+// Workgroups of FF_LINEAR_GROUP invocations for n items of a grid-stride shader: at least 1, at most 65535 (a
+// dispatch's limit per dimension; the shader's loop covers the rest).
+uint32_t linear_groups(uint32_t n);
+
 }  // namespace ff::shaders

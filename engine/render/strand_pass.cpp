@@ -67,12 +67,11 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
                       at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow),
                       at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity),
                       at(FF_B_SHADE_TIPS, &tips)});
-    auto groups = [](uint32_t n) { return std::clamp<uint32_t>((n + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 1u, 65535u); };
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity});
-    vkCmdDispatch(cmd, groups(scene.segment_count), 1, 1);
+    vkCmdDispatch(cmd, shaders::linear_groups(scene.segment_count), 1, 1);
     vk::barrier(cmd);  // the tips' run reads the queue
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity});
-    vkCmdDispatch(cmd, groups(scene.strand_count), 1, 1);
+    vkCmdDispatch(cmd, shaders::linear_groups(scene.strand_count), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
 }
 

@@ -85,9 +85,7 @@ gpu::GpuTilePush TilePass::push_for(const DrawList* list, uint32_t method) const
     return push;
 }
 
-static uint32_t linear_groups(uint32_t n) {
-    return std::clamp<uint32_t>((n + FF_LINEAR_GROUP - 1) / FF_LINEAR_GROUP, 1u, 65535u);
-}
+using shaders::linear_groups;
 
 void TilePass::record_count(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList* list,
                             const vk::Buffer& surface_depth, uint32_t method) {

@@ -57,6 +57,22 @@ inline Scene matte_scene(const CameraDesc& cam) {
     return s;
 }
 
+// The surface tests' scene: the camera from eye to target at w x h, a transparent background, ambient 0.05 and a
+// key light travelling down and toward -X, -Z (intensity 1).
+inline Scene surface_scene(glm::vec3 eye, glm::vec3 target, uint32_t w, uint32_t h) {
+    Scene s;
+    s.camera.eye = eye;
+    s.camera.target = target;
+    s.camera.width = w;
+    s.camera.height = h;
+    s.background = glm::vec4(0.0f);
+    s.ambient = glm::vec3(0.05f);
+    LightDesc key;
+    key.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, -0.5f));
+    s.lights = {key};
+    return s;
+}
+
 // Full detail (no level of detail): the analytic tests measure individual strands exactly.
 inline RenderSettings fast_settings() {
     RenderSettings r;

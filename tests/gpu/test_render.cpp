@@ -547,22 +547,14 @@ class RenderSurfacePathsAgree : public GpuTest {};
 
 TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
     if (!context().has_ray_query) GTEST_SKIP() << "device has no ray queries";
-    Scene s;
-    s.camera.eye = glm::vec3(0.0f, 2.0f, 6.0f);
-    s.camera.target = glm::vec3(0.0f, 0.6f, 0.0f);
-    s.camera.width = 128;
-    s.camera.height = 96;
-    s.background = glm::vec4(0.0f);
-    s.ambient = glm::vec3(0.05f);
-    LightDesc key;
-    key.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, -0.5f));
-    key.intensity = 0.6f;
+    Scene s = test::surface_scene({0.0f, 2.0f, 6.0f}, {0.0f, 0.6f, 0.0f}, 128, 96);
+    s.lights[0].intensity = 0.6f;
     LightDesc spot;
     spot.type = LightType::spot;
     spot.position = glm::vec3(2.0f, 4.0f, 2.0f);
     spot.direction = glm::normalize(-spot.position);
     spot.cone_deg = 30.0f;
-    s.lights = {key, spot};
+    s.lights.push_back(spot);
 
     GeoBuilder b;
     Mesh plane = make_plane({8.0f, 8.0f});
@@ -604,23 +596,14 @@ TEST_F(RenderSurfacePathsAgree, BvhMatchesRayQuery) {
 }
 
 // Surface supersampling at edges only (surface_edges.comp): a red sphere on a grey plane, in front of the
-// background, with a hard spot light. Every pixel the full 4x4 supersampling leaves partly covered (the
+// background, lit by one directional light. Every pixel the full 4x4 supersampling leaves partly covered (the
 // sphere's and the plane's silhouettes against the background) is an edge pixel and gets exactly the full
 // image's samples; the pixels left at one sample are those with a uniform neighbourhood, and differ from the
 // full image by little; and they are most of the image.
 class SurfaceEdges : public GpuTest {};
 
 TEST_F(SurfaceEdges, RefinedWhereTheFullSupersamplingDiffers) {
-    Scene s;
-    s.camera.eye = glm::vec3(0.0f, 1.2f, 4.0f);
-    s.camera.target = glm::vec3(0.0f, 0.5f, 0.0f);
-    s.camera.width = 160;
-    s.camera.height = 120;
-    s.background = glm::vec4(0.0f);
-    s.ambient = glm::vec3(0.05f);
-    LightDesc key;
-    key.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, -0.5f));
-    s.lights = {key};
+    Scene s = test::surface_scene({0.0f, 1.2f, 4.0f}, {0.0f, 0.5f, 0.0f}, 160, 120);
     GeoBuilder b;
     Mesh plane = make_plane({3.0f, 3.0f});
     b.mesh(plane);
