@@ -81,11 +81,13 @@ const std::vector<AppOption>& app_options() {
           set_switch<&CommandLine::slurm_array>},
          true, false, false},
         {{"--deep", "", "write -o (.exr) as an OpenEXR deep image: per pixel the strand fragments front to back,\n"
-          "the hairless surface and the background (Z, ZBack, premultiplied RGBA), for deep compositing",
+          "the hairless surface and the background (Z, ZBack, premultiplied RGBA), for deep compositing;\n"
+          "it renders with the per-pixel lists (--visibility lists unless another is given)",
           set_switch<&CommandLine::deep>},
          true, false, false},
         {{"--aovs", "", "add layers to the flat -o .exr: hair.R,G,B,A (the strands alone, premultiplied, over\n"
-          "nothing) and hairless.R,G,B,A (the hairless surface over the background)",
+          "nothing) and hairless.R,G,B,A (the hairless surface over the background); it renders with the\n"
+          "per-pixel lists (--visibility lists unless another is given)",
           set_switch<&CommandLine::aovs>},
          true, false, false},
         {{"--stats", "FILE", "write per-pass milliseconds and counts as JSON",
@@ -184,6 +186,7 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
     CommandLine c;
     c.frames = app == App::render ? 1 : 0;
     const bool render = app == App::render;
+    bool visibility_given = false;
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string a = args[i];
         // The option's value: the next argument, or null for a switch (and at the end of the list).
@@ -204,6 +207,7 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         bool found = false;
         for (const SettingOption& o : setting_options()) {
             if (!matches(o.flags, a)) continue;
+            if (o.flags == "--visibility") visibility_given = true;
             if (auto ok = apply(a, o.metavar, [&](const char* v) { return o.set(v, c.settings); }); !ok)
                 return std::unexpected(ok.error());
             found = true;
@@ -234,6 +238,8 @@ Result<CommandLine> parse_command_line(App app, std::span<const char* const> arg
         std::string ext = std::filesystem::path(c.output).extension().string();
         for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));
         if (c.deep && ext != ".exr") return fail("--deep: writes an OpenEXR deep image: -o must end in .exr");
+        // Deep samples (and the layers --aovs takes from them) are the per-pixel lists' fragments; the tiles keep none.
+        if ((c.deep || c.aovs) && !visibility_given) c.settings.visibility = Visibility::lists;
         if (c.aovs && (ext != ".exr" || c.deep))
             return fail("--aovs: adds layers to a flat OpenEXR image: -o must end in .exr, without --deep");
         if (c.frame_range && (c.frame_range->from_scene || c.frame_range->frames().size() > 1) && !c.stats_path.empty())

@@ -75,9 +75,11 @@ void main() {
         float d = f.depth;
         uvec2 v = uvec2(f.rg, f.ba);
         // Bubble the new fragment into the sorted slots (nearest first); what falls off the end is
-        // the farthest of the K + 1 and joins the tail (or is an empty slot).
+        // the farthest of the K + 1 and joins the tail (or is an empty slot). Equal depths (two segments'
+        // fragments at their shared joint) are ordered by their colour bits, so that the order, and the
+        // blend, do not depend on the order in which the strand pass appended them.
         [[unroll]] for (uint i = 0u; i < K; ++i) {
-            bool nearer = d < depth[i];
+            bool nearer = d < depth[i] || (d == depth[i] && (v.x < data[i].x || (v.x == data[i].x && v.y < data[i].y)));
             float td = depth[i];
             uvec2 tv = data[i];
             depth[i] = nearer ? d : td;

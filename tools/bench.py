@@ -8,8 +8,10 @@ Scenes (1280x720, 2048^2 shadow buffers):
              rendered with --surfaces bvh and --surfaces rayquery
   hair10k    10,000 strands x 32 segments on a head, spot + directional light
   hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail;
-             the default visibility (per-pixel lists) and masks on screen tiles (`_mask`, also for
-             hair10k), each as whole frames (shadow buffers remade) and as static frames (`_static`:
+             the default settings (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3
+             at edges) and the seed pipeline as first built (`_seed`, also for hair10k: per-pixel lists,
+             the binary hair shadow buffer, --lod-px 0.25, one surface sample: the defaults before
+             2026-12-17), each as whole frames (shadow buffers remade) and as static frames (`_static`:
              shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`: one frame in a
              fresh process, start-up included: the row's wall_ms is the process's)
 Each configuration runs `filiform-render --frames N --stats` (frame 1 is a warm-up: lavapipe compiles
@@ -44,13 +46,14 @@ def main():
                     ("mesh100k_rayquery", m, ["--surfaces", "rayquery", "--shadow-cache", "off"])]
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
-        light, dense, mask = head(10000, 32), head(50000, 32), ["--visibility", "mask"]
-        configs += [("hair10k", light, full), ("hair10k_mask", light, full + mask),
-                    ("hair50k", dense, full), ("hair50k_mask", dense, full + mask),
+        light, dense = head(10000, 32), head(50000, 32)
+        seed = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
+        configs += [("hair10k", light, full), ("hair10k_seed", light, full + seed),
+                    ("hair50k", dense, full), ("hair50k_seed", dense, full + seed),
                     ("hair50k_lod", dense, ["--shadow-cache", "off"]),
-                    ("hair50k_lod_mask", dense, ["--shadow-cache", "off"] + mask),
-                    ("hair50k_static", dense, []), ("hair50k_static_mask", dense, mask),
-                    ("hair50k_oneshot", dense, []), ("hair50k_oneshot_mask", dense, mask)]
+                    ("hair50k_lod_seed", dense, ["--shadow-cache", "off"] + seed),
+                    ("hair50k_static", dense, []), ("hair50k_static_seed", dense, seed),
+                    ("hair50k_oneshot", dense, []), ("hair50k_oneshot_seed", dense, seed)]
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for name, scene, args in configs:

@@ -180,19 +180,26 @@ def _suffixed(err):
 # ----------------------------------------------------------------------------------------------------------
 # Methods and settings: (method label, setting label, CLI arguments).
 
+# The seed pipeline as first built: the defaults before 2026-12-17.
+SEED = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
+
+
 def main_configs(rt_spps=(1, 4, 16, 64)):
-    # blend: masks on screen tiles; blend-lists: the first pipeline (per-pixel lists, back to front, the
-    # default), the baseline row, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.
-    c = [("blend", "mask", ["--visibility", "mask"])]
-    c += [("blend-lists", "lists K=32 (default)", ["--visibility", "lists"])]
+    # blend: the defaults (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3 at edges);
+    # blend-seed: the seed pipeline as first built (per-pixel lists back to front, the binary hair shadow buffer,
+    # --lod-px 0.25, one surface sample: the defaults before 2026-12-17), the baseline row; blend-lists: the lists
+    # with the other defaults, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.
+    c = [("blend", "mask (default)", [])]
+    c += [("blend-seed", "lists, binary, lod 0.25, 1 spp", SEED)]
+    c += [("blend-lists", "lists K=32", ["--visibility", "lists"])]
     c += [("blend-independent", "independent", ["--visibility", "independent"])]
     c += [("k-buffer", f"K={k}", ["--visibility", "lists", "--max-per-pixel", str(k)]) for k in (16, 8, 4)]
     c += [("unsorted", "", ["--method", "unsorted"]), ("zbuffer", "", ["--method", "zbuffer"]),
           ("wboit", "", ["--method", "wboit"])]
     c += [("raytrace", f"spp={n}", ["--method", "raytrace", "--spp", str(n)]) for n in rt_spps]
-    c += [("blend-dom", "dom-res=1024 (default)", ["--hair-shadows", "dom"])]
-    c += [("blend-dom", f"dom-res={r}", ["--hair-shadows", "dom", "--dom-res", str(r)]) for r in (512, 2048)]
-    c += [("blend-dom", "layers=8", ["--hair-shadows", "dom", "--dom-layers", "8"])]
+    c += [("blend-dom", f"dom-res={r}", ["--dom-res", str(r)]) for r in (512, 2048)]
+    c += [("blend-dom", "layers=8", ["--dom-layers", "8"])]
+    c += [("blend-shadows", "binary", ["--hair-shadows", "binary"])]
     c += [("blend-shadows", "hair shadows off", ["--hair-shadows", "off"])]
     c += [("blend-shadows", f"pcf={k}", ["--pcf", str(k)]) for k in (1, 5, 7)]
     c += [("blend-shadows", f"res={r}", ["--shadow-res", str(r)]) for r in (512, 1024, 4096)]
@@ -201,9 +208,9 @@ def main_configs(rt_spps=(1, 4, 16, 64)):
 
 def sweep_configs():
     """The methods the sweeps compare (each at its default setting)."""
-    return [("blend", ["--method", "blend", "--visibility", "mask"]),
-            ("blend dom", ["--method", "blend", "--visibility", "mask", "--hair-shadows", "dom"]),
-            ("blend lists", ["--method", "blend", "--visibility", "lists"]),
+    return [("blend", ["--method", "blend"]),
+            ("blend binary", ["--method", "blend", "--hair-shadows", "binary"]),
+            ("blend seed", ["--method", "blend"] + SEED),
             ("k-buffer K=4", ["--visibility", "lists", "--max-per-pixel", "4"]),
             ("unsorted", ["--method", "unsorted"]), ("zbuffer", ["--method", "zbuffer"]),
             ("wboit", ["--method", "wboit"]), ("raytrace 4spp", ["--method", "raytrace", "--spp", "4"])]

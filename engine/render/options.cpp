@@ -152,17 +152,17 @@ std::vector<SettingOption> make_table() {
                             "reference samples per pixel, a square: 1, 4, 16, ... 1024 (default 16)", is_square,
                             ", a square (1, 4, 9, 16, ...)"));
     t.push_back(uint_option("--surface-spp", "N", &RenderSettings::surface_spp, 1, 32,
-                            "blend method: surface samples per pixel per axis (default 1)"));
+                            "blend method: surface samples per pixel per axis, at the pixels --surface-aa\n"
+                            "chooses (default 3)"));
     t.push_back(choice_option("--surface-aa", "WHERE", &RenderSettings::surface_aa,
                               {{"edges", SurfaceAa::edges}, {"all", SurfaceAa::all}},
                               "pixels that get the --surface-spp samples: edges (default: those whose one\n"
                               "sample differs from a neighbour's in coverage, colour or depth) or all"));
     t.push_back(choice_option("--visibility", "V", &RenderSettings::visibility,
                               {{"mask", Visibility::mask}, {"independent", Visibility::independent}, {"lists", Visibility::lists}},
-                              "lists (default: per-pixel linked lists sorted back to front, Eq. 13.5),\n"
-                              "mask (screen tiles resolved front to back with sub-pixel coverage masks,\n"
-                              "the A-buffer: more accurate, a quarter of the memory) or independent\n"
-                              "(the same tiles, Eq. 13.5)"));
+                              "mask (default: screen tiles resolved front to back with sub-pixel coverage\n"
+                              "masks, the A-buffer), independent (the same tiles, Eq. 13.5) or lists\n"
+                              "(the first pipeline: per-pixel linked lists sorted back to front, Eq. 13.5)"));
     t.push_back(uint_option("--max-per-pixel", "K", &RenderSettings::max_per_pixel, 1, 128,
                             "lists: fragments sorted exactly per pixel; independent: fragments blended\n"
                             "exactly front to back; farther ones are merged (default 32, at most 128;\n"
@@ -191,15 +191,24 @@ std::vector<SettingOption> make_table() {
             return nullopt;
         };
         t.push_back({"--hair-shadows", "MODE",
-                     "binary (the seed's composite buffer, default: hair is an opaque occluder),\n"
-                     "dom (deep opacity maps: fractional hair shadows) or none",
+                     "dom (default: deep opacity maps, fractional hair shadows), binary (the\n"
+                     "seed's composite buffer: hair is an opaque occluder) or none",
                      set});
     }
     t.push_back(uint_option("--dom-layers", "N", &RenderSettings::dom_layers, 1, FF_DOM_MAX_LAYERS,
                             "deep opacity layers (default 4)"));
-    t.push_back(uint_option("--dom-res", "N", &RenderSettings::dom_res, 16, 16384,
-                            "deep opacity maps' resolution per light (default 1024; their window fits\n"
-                            "the hair, so their texels are finer than the --shadow-res map's)"));
+    {
+        SettingOption o = uint_option("--dom-res", "N", &RenderSettings::dom_res, 16, 16384,
+                                      "deep opacity maps' resolution per light (default 1024, halved while\n"
+                                      "the lights' maps exceed one storage buffer; their window fits the\n"
+                                      "hair, so their texels are finer than the --shadow-res map's)");
+        o.set = [set = o.set](const char* v, RenderSettings& s) {
+            auto e = set(v, s);
+            if (!e) s.dom_res_auto = false;
+            return e;
+        };
+        t.push_back(std::move(o));
+    }
     t.push_back(float_option("--dom-spacing", "S", &RenderSettings::dom_spacing, 0.0f, true, 1e30f,
                              "a positive number (world units)", 0.0f,
                              "first layer's thickness, world units (default: one deep-opacity texel)"));
@@ -214,7 +223,7 @@ std::vector<SettingOption> make_table() {
                               "level of detail (default on): cull, thin and simplify strands per view"));
     t.push_back(float_option("--lod-px", "E", &RenderSettings::lod_px, 0.0f, true, 64.0f, "a number in (0, 64]",
                              std::nullopt,
-                             "level-of-detail error, pixels (default 0.25): strands thinner are thinned\n"
+                             "level-of-detail error, pixels (default 0.1): strands thinner are thinned\n"
                              "stochastically and widened; polylines simplified to within E / 2"));
     t.push_back({"--no-hair", "", "render the hairless scene only", [](const char*, RenderSettings& s) {
                      s.hair = false;

@@ -52,6 +52,11 @@ Result<void> check_setting_ranges(const RenderSettings& settings);
 // the image and storage-buffer limits; the fragment budget's minimum). Errors name the flag.
 Result<void> validate(const RenderSettings& settings, const vk::Context& ctx, uint32_t lights = 1);
 
+// The settings a renderer uses on this device for `lights` lights: a default deep-opacity resolution
+// (dom_res_auto) is halved until the lights' maps fit one storage buffer (8 lights on lavapipe: 512^2);
+// everything the user set stays as it is (validate() then says what does not fit).
+RenderSettings fit_to_device(const RenderSettings& settings, const vk::Context& ctx, uint32_t lights);
+
 // "  --pcf K                  help line 1\n                           help line 2\n": the usage text's
 // block for one option (the flags and metavar in a 25-character column).
 std::string option_usage(std::string_view flags, std::string_view metavar, std::string_view help);

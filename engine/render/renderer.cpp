@@ -44,14 +44,16 @@ Result<void> check_image_size(const vk::Context& ctx, uint32_t w, uint32_t h, co
 }
 
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene, const SceneGeometry& geometry,
-                                                   const RenderSettings& settings) {
+                                                   const RenderSettings& requested) {
+    const RenderSettings settings = fit_to_device(requested, ctx, uint32_t(scene.lights.size()));
     if (auto ok = validate(settings, ctx, uint32_t(scene.lights.size())); !ok) return std::unexpected(ok.error());
     FF_TRY(gpu, upload_scene(ctx, geometry, use_ray_query(ctx, settings), settings.spatial_order));
     return create(ctx, scene, std::make_shared<const GpuScene>(std::move(gpu)), settings);
 }
 
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene& scene,
-                                                   std::shared_ptr<const GpuScene> gpu, const RenderSettings& settings) {
+                                                   std::shared_ptr<const GpuScene> gpu, const RenderSettings& requested) {
+    const RenderSettings settings = fit_to_device(requested, ctx, uint32_t(scene.lights.size()));
     std::unique_ptr<Renderer> r(new Renderer());
     r->ctx_ = &ctx;
     r->scene_ = scene;
@@ -366,7 +368,7 @@ Result<FrameImage> Renderer::render(FrameStats* stats, const std::function<void(
 
 Result<DeepImage> Renderer::render_deep(FrameStats* stats, FrameImage* flat, FrameImage* hair, FrameImage* hairless) {
     if (settings_.visibility != Visibility::lists || settings_.method != Method::blend)
-        return fail("--deep: needs the per-pixel fragment lists (--visibility lists, --method blend)");
+        return fail("--deep, --aovs: need the per-pixel fragment lists (--visibility lists, --method blend)");
     // The flat frame first: it settles the bands (a pool overflow splits the frame finer) and leaves the surface
     // layer; then each band's lists are built again and read back.
     FF_TRY(image, render(stats));

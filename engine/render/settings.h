@@ -38,9 +38,9 @@ struct RenderSettings {
     SurfacePath surfaces = SurfacePath::automatic;  // automatic: ray queries on a GPU that has them, else the BVH
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
     uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
-    uint32_t surface_spp = 1;        // surface samples per pixel, per axis (stratified)
+    uint32_t surface_spp = 3;        // surface samples per pixel, per axis (stratified), where surface_aa says
     SurfaceAa surface_aa = SurfaceAa::edges;
-    Visibility visibility = Visibility::lists;  // the fastest but on the densest scenes, measured (README "Strand visibility")
+    Visibility visibility = Visibility::mask;  // the most accurate; lists: the baseline (README "Strand visibility")
     uint32_t max_per_pixel = 32;     // lists: fragments sorted exactly per pixel (1..128), farther ones merged;
                                      // independent: fragments blended exactly (front to back), the rest merged;
                                      // mask: no limit (a pixel stops when its samples are covered)
@@ -55,9 +55,11 @@ struct RenderSettings {
     float hair_depth_bias = 3.0f;
     float dom_depth_bias = 2.0f;     // the same for strands in the deep opacity maps, their texels (chosen on the bench)
     bool hair_shadows = true;        // hair casts shadows (on meshes and on hair)
-    HairShadowMode hair_shadow_mode = HairShadowMode::binary;  // the seed method (README "Hair shadows")
+    HairShadowMode hair_shadow_mode = HairShadowMode::dom;  // binary: the seed method (README "Hair shadows")
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
     uint32_t dom_res = 1024;         // deep opacity maps' resolution (their window zooms onto the hair)
+    bool dom_res_auto = true;        // dom_res is the default: halved where the lights' maps would not fit the
+                                     // device (fit_to_device); --dom-res sets it exactly
     uint32_t dom_pcf = 1;            // deep-opacity filter kernel, texels per side (1 = bilinear)
     float dom_growth = 0.0f;         // layer growth ratio; 0 = span the hair's depth
     float dom_spacing = 0.0f;        // first layer's thickness, world units; 0 = one deep-opacity texel
@@ -69,7 +71,7 @@ struct RenderSettings {
     // projected thinner than lod_px are stochastically thinned and widened, and polylines are
     // simplified to within lod_px / 2. One setting, in pixels (texels for shadow buffers).
     bool lod = true;
-    float lod_px = 0.25f;
+    float lod_px = 0.1f;
     bool spatial_order = true;       // submit strands in Morton order (speed only; tests turn it off)
 };
 

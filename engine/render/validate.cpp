@@ -7,6 +7,18 @@
 
 namespace ff {
 
+static uint64_t dom_bytes(const RenderSettings& s, uint32_t lights) {
+    return uint64_t(s.dom_res) * s.dom_res * std::max(lights, 1u) * sizeof(float) * FF_DOM_RECORD(s.dom_layers);
+}
+
+RenderSettings fit_to_device(const RenderSettings& settings, const vk::Context& ctx, uint32_t lights) {
+    RenderSettings s = settings;
+    if (s.hair_shadow_mode != HairShadowMode::dom || !s.dom_res_auto) return s;
+    const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    while (s.dom_res > 64 && dom_bytes(s, lights) > range) s.dom_res /= 2;
+    return s;
+}
+
 Result<void> validate(const RenderSettings& s, const vk::Context& ctx, uint32_t lights) {
     if (auto ok = check_setting_ranges(s); !ok) return ok;
     if (s.surfaces == SurfacePath::rayquery && !ctx.has_ray_query)
@@ -28,7 +40,7 @@ Result<void> validate(const RenderSettings& s, const vk::Context& ctx, uint32_t 
         if (s.dom_res > image)
             return fail("--dom-res: " + std::to_string(s.dom_res) + " exceeds the device's largest image, " +
                         std::to_string(image));
-        const uint64_t dom = uint64_t(s.dom_res) * s.dom_res * lights * sizeof(float) * FF_DOM_RECORD(s.dom_layers);
+        const uint64_t dom = dom_bytes(s, lights);
         if (dom > range)
             return fail("--dom-layers: " + std::to_string(s.dom_layers) + " deep-opacity layers for " +
                         std::to_string(lights) + " light(s) at " + std::to_string(s.dom_res) + "^2 need " +

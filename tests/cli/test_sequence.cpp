@@ -248,7 +248,8 @@ namespace {
 // (our own "over" and OpenImageIO's deep flatten) it is the flat EXR of the same frame to 1e-3. And --aovs' layers
 // compose to the frame.
 TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
-    ASSERT_EQ(render("--frame-range 1 --max-per-pixel 2 --lod off -o flat.exr -q").status, 0);
+    // --deep renders with the lists (their fragments are its samples): the flat frame to compare is theirs.
+    ASSERT_EQ(render("--frame-range 1 --max-per-pixel 2 --lod off --visibility lists -o flat.exr -q").status, 0);
     Run deep = render("--frame-range 1 --max-per-pixel 2 --lod off --deep -o deep.exr -q");
     ASSERT_EQ(deep.status, 0) << deep.err;
     auto d = read_deep(dir_ / "deep.exr");
@@ -289,6 +290,11 @@ TEST_F(Sequence, DeepFlattensToTheFlatFrame) {
         EXPECT_LT(worst_oiio, 1e-3f);
     }
     // --aovs: the flat frame's "hair" and "hairless" layers; the frame is the one over the other.
+    Run tiles = render("--frame-range 1 --visibility mask --deep -o deep_mask.exr -q");
+    EXPECT_EQ(tiles.status, 1);
+    EXPECT_NE(tiles.err.find("--deep, --aovs: need the per-pixel fragment lists (--visibility lists"), std::string::npos)
+        << tiles.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "deep_mask.exr"));
     Run aovs = render("--frame-range 1 --max-per-pixel 2 --lod off --aovs -o aovs.exr -q");
     ASSERT_EQ(aovs.status, 0) << aovs.err;
     if (std::system("command -v oiiotool >/dev/null 2>&1") == 0) {

@@ -374,7 +374,9 @@ TEST_F(StrandDepthTest, HiddenBehindAndBlendedInFront) {
         ASSERT_FALSE(img.rgba.empty());
         EXPECT_LE(max_abs_diff(img, bare), 1e-6f);
         EXPECT_EQ(st.fragments, 0u);
-        EXPECT_GT(st.depth_culled, 0u);
+        // Rejected by a depth test: per fragment (the lists), or with the tiles already in binning (each tile's
+        // segments wholly behind its farthest surface).
+        EXPECT_GT(st.depth_culled + st.entries_occluded, 0u);
         if (HasFailure()) std::printf("images in %s\n", dump_images("StrandDepthTest", img, &bare).c_str());
     }
 }
@@ -612,6 +614,7 @@ TEST_F(SurfaceEdges, RefinedWhereTheFullSupersamplingDiffers) {
     apply_placement(sphere, 1.0f, glm::vec3(0.0f, 0.5f, 0.0f));
     b.mesh(sphere);
     RenderSettings one = fast_settings(), edges = fast_settings(), all = fast_settings();
+    one.surface_spp = 1;
     edges.surface_spp = all.surface_spp = 4;
     all.surface_aa = SurfaceAa::all;
     FrameStats st_one, st_edges, st_all;

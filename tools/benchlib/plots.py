@@ -14,6 +14,7 @@ STYLE = {
     "zbuffer": ("tab:red", "x"), "wboit": ("tab:purple", "D"), "raytrace": ("tab:green", "^"),
     "blend-shadows": ("tab:gray", "P"), "blend-dom": ("tab:brown", "h"), "blend dom": ("tab:brown", "h"),
     "blend-lists": ("tab:pink", "<"), "blend lists": ("tab:pink", "<"), "blend-independent": ("navy", ">"),
+    "blend-seed": ("magenta", "d"), "blend seed": ("magenta", "d"), "blend binary": ("tab:gray", "P"),
     "mitsuba": ("tab:olive", "*"), "reference": ("black", "*"),
 }
 
