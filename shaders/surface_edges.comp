@@ -16,7 +16,7 @@ layout(set = 0, binding = FF_B_EDGES_LIST, std430) buffer List { uint list[]; };
 
 bool differs(vec4 c, float z, uint j) {
     vec4 d = abs(color[j] - c);
-    if (max(max(d.r, d.g), max(d.b, d.a)) > FF_EDGE_CONTRAST) return true;
+    if (d.a > FF_EDGE_CONTRAST || max(max(d.r, d.g), d.b) > FF_EDGE_COLOUR) return true;
     float zj = depth[j];
     // (Both infinite where both miss: the coverage test above has already told a miss from a hit.)
     return abs(zj - z) > FF_EDGE_DEPTH * min(zj, z);

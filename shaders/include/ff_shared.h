@@ -279,9 +279,11 @@ FF_PUSH(GpuSurfacePush) {
 #define FF_BINDINGS_EDGES 4
 #define FF_EDGES_COUNT 3u
 #define FF_EDGES_LIST 4u
-// An edge: coverage or colour (linear, any channel) differing from a 4-neighbour's by more than this, or depths
-// differing by more than FF_EDGE_DEPTH of the nearer.
+// An edge: coverage differing from a 4-neighbour's by more than FF_EDGE_CONTRAST, colour (linear, any channel) by
+// more than FF_EDGE_COLOUR, or depths by more than FF_EDGE_DEPTH of the nearer. (Colour steps of 1/64 also listed
+// the strand-scale hair shadows on the meshes, twice as many pixels on the dense head for the same FLIP.)
 #define FF_EDGE_CONTRAST (1.0 / 64.0)
+#define FF_EDGE_COLOUR (1.0 / 16.0)
 #define FF_EDGE_DEPTH 0.02
 
 // hair_shade.comp
