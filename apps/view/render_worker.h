@@ -30,7 +30,7 @@ namespace ff::view {
 enum class Quality { preview, full, refined };
 const char* quality_name(Quality q);
 // Surface samples per axis of the refining frame (RenderSettings::surface_spp).
-constexpr uint32_t refine_surface_spp = 3;
+constexpr uint32_t refine_surface_spp = 4;
 
 struct FrameRequest {
     uint64_t version = 0;  // the view it shows (the window thread bumps it on every change)

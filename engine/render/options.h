@@ -54,7 +54,8 @@ Result<void> validate(const RenderSettings& settings, const vk::Context& ctx, ui
 
 // The settings a renderer uses on this device for `lights` lights: a default deep-opacity resolution
 // (dom_res_auto) is halved until the lights' maps fit one storage buffer (8 lights on lavapipe: 512^2);
-// everything the user set stays as it is (validate() then says what does not fit).
+// everything the user set stays as it is (validate() then says what does not fit). Without hair shadows
+// (or hair) the hair-shadow mode is binary: no deep opacity maps are made for a frame that reads none.
 RenderSettings fit_to_device(const RenderSettings& settings, const vk::Context& ctx, uint32_t lights);
 
 // "  --pcf K                  help line 1\n                           help line 2\n": the usage text's

@@ -13,6 +13,8 @@ static uint64_t dom_bytes(const RenderSettings& s, uint32_t lights) {
 
 RenderSettings fit_to_device(const RenderSettings& settings, const vk::Context& ctx, uint32_t lights) {
     RenderSettings s = settings;
+    // Without hair shadows there are no hair maps: none is made (the viewer's previews are such frames).
+    if (!s.hair_shadows || !s.hair) s.hair_shadow_mode = HairShadowMode::binary;
     if (s.hair_shadow_mode != HairShadowMode::dom || !s.dom_res_auto) return s;
     const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
     while (s.dom_res > 64 && dom_bytes(s, lights) > range) s.dom_res /= 2;
