@@ -86,6 +86,29 @@ TEST_F(Visibility_, IdenticalStrandBehindIsInvisible) {
     EXPECT_GT(max_difference(alone, indep), 0.05);
 }
 
+// Two strands at exactly the same place and depth, one red and one green: their fragments tie in depth, as two
+// segments' fragments do at their shared joint. The lists' resolve orders ties by the fragments' colour bits, so
+// the image does not depend on which strand the scene lists first (which decides the order of the lists).
+TEST_F(Visibility_, ListsResolveTiesWhateverTheSubmissionOrder) {
+    Scene s = matte_scene(test::square_camera(W, H, float(W)));
+    auto pair = [](bool red_first, float red_z) {
+        GeoBuilder b;
+        const uint32_t red = b.material(glm::vec3(1.0f, 0.0f, 0.0f)), green = b.material(glm::vec3(0.0f, 1.0f, 0.0f));
+        for (int k = 0; k < 2; ++k) {
+            const bool r = (k == 0) == red_first;
+            vertical(b, column_x(12.3f), r ? red_z : 0.0f, 0.6f, r ? red : green);
+        }
+        return b.g;
+    };
+    RenderSettings lists = with(Visibility::lists);
+    lists.spatial_order = false;  // the scene's order is the submission order
+    const FrameImage a = render(s, pair(true, 0.0f), lists), b = render(s, pair(false, 0.0f), lists);
+    EXPECT_EQ(max_difference(a, b), 0.0) << test::dump_images("ties", a, &b);
+    // The test can fail: which of the two is blended last shows (red in front of green, or green in front).
+    const FrameImage red_front = render(s, pair(true, 0.01f), lists), green_front = render(s, pair(true, -0.01f), lists);
+    EXPECT_GT(max_difference(red_front, green_front), 0.05);
+}
+
 // A strand far thinner than the sample spacing (0.02 px) still counts with its exact area.
 TEST_F(Visibility_, ThinStrandKeepsItsArea) {
     for (float w : {0.02f, 0.1f, 0.3f}) {
