@@ -25,7 +25,7 @@ import subprocess
 import sys
 import tempfile
 
-from benchlib.runner import run_stats
+from benchlib.runner import SEED_PIPELINE, run_stats
 from benchlib.scenes import head, mesh_scene
 
 
@@ -47,7 +47,7 @@ def main():
         # Whole frames (shadow buffers remade every frame), full detail and with level of detail.
         full = ["--shadow-cache", "off", "--lod", "off"]
         light, dense = head(10000, 32), head(50000, 32)
-        seed = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
+        seed = SEED_PIPELINE
         configs += [("hair10k", light, full), ("hair10k_seed", light, full + seed),
                     ("hair50k", dense, full), ("hair50k_seed", dense, full + seed),
                     ("hair50k_lod", dense, ["--shadow-cache", "off"]),

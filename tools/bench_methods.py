@@ -39,10 +39,10 @@ import zlib
 
 import numpy as np
 
-from benchlib.files import write_csv
+from benchlib.files import channels, write_csv
 from benchlib.layout import import_problems
 from benchlib.metrics import FlipMetric, composite, errors, rmse_linear
-from benchlib.runner import Renderer, reference
+from benchlib.runner import SEED_PIPELINE, Renderer, reference
 from benchlib.scenes import bench_scenes, smoke_scene, sweep_scene, sweep_scenes
 
 COLUMNS = ["scene", "method", "setting", "gpu_ms", "wall_ms", "peak_mem_MiB", "rmse", "psnr", "alpha_rmse", "flip",
@@ -123,7 +123,7 @@ class MitsubaRefs:
         out = {}
         for n in spps:
             rgba = np.load(f"{prefix}_{n}.npy")
-            out[n] = ({c: rgba[..., i] for i, c in enumerate("RGBA")}, times[str(n)])
+            out[n] = (channels(rgba), times[str(n)])
         return out
 
 
@@ -180,17 +180,13 @@ def _suffixed(err):
 # ----------------------------------------------------------------------------------------------------------
 # Methods and settings: (method label, setting label, CLI arguments).
 
-# The seed pipeline as first built: the defaults before 2026-12-17.
-SEED = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
-
-
 def main_configs(rt_spps=(1, 4, 16, 64)):
     # blend: the defaults (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3 at edges);
     # blend-seed: the seed pipeline as first built (per-pixel lists back to front, the binary hair shadow buffer,
     # --lod-px 0.25, one surface sample: the defaults before 2026-12-17), the baseline row; blend-lists: the lists
     # with the other defaults, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.
     c = [("blend", "mask (default)", [])]
-    c += [("blend-seed", "lists, binary, lod 0.25, 1 spp", SEED)]
+    c += [("blend-seed", "lists, binary, lod 0.25, 1 spp", SEED_PIPELINE)]
     c += [("blend-lists", "lists K=32", ["--visibility", "lists"])]
     c += [("blend-independent", "independent", ["--visibility", "independent"])]
     c += [("k-buffer", f"K={k}", ["--visibility", "lists", "--max-per-pixel", str(k)]) for k in (16, 8, 4)]
@@ -210,7 +206,7 @@ def sweep_configs():
     """The methods the sweeps compare (each at its default setting)."""
     return [("blend", ["--method", "blend"]),
             ("blend binary", ["--method", "blend", "--hair-shadows", "binary"]),
-            ("blend seed", ["--method", "blend"] + SEED),
+            ("blend seed", ["--method", "blend"] + SEED_PIPELINE),
             ("k-buffer K=4", ["--visibility", "lists", "--max-per-pixel", "4"]),
             ("unsorted", ["--method", "unsorted"]), ("zbuffer", ["--method", "zbuffer"]),
             ("wboit", ["--method", "wboit"]), ("raytrace 4spp", ["--method", "raytrace", "--spp", "4"])]

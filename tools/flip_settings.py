@@ -19,7 +19,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib.files import read_exr
+from benchlib.files import channels, read_exr
 from benchlib.metrics import FlipMetric, errors
 from benchlib.scenes import head_scene
 
@@ -35,8 +35,7 @@ def main():
     args = a.render_args[1:] if a.render_args[:1] == ["--"] else a.render_args
     refs = {"engine": read_exr(a.engine_ref)}
     if a.mitsuba_ref:
-        rgba = np.load(a.mitsuba_ref)
-        refs["mitsuba"] = {c: rgba[..., i] for i, c in enumerate("RGBA")}
+        refs["mitsuba"] = channels(np.load(a.mitsuba_ref))
     with tempfile.TemporaryDirectory() as tmp:
         scene, out = os.path.join(tmp, "head.json"), os.path.join(tmp, "head.exr")
         with open(scene, "w") as f:

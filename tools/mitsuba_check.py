@@ -38,6 +38,7 @@ import time
 
 import numpy as np
 
+from benchlib.files import channels
 from benchlib.metrics import FlipMetric, composite, errors, srgb
 from benchlib.runner import Renderer
 from benchlib.scenes import bench_scenes
@@ -377,10 +378,6 @@ class MitsubaReference:
         return acc.astype(np.float32), secs
 
 
-def as_channels(rgba):
-    return {c: rgba[..., i] for i, c in enumerate("RGBA")}
-
-
 # ----------------------------------------------------------------------------------------------------------
 # Modes.
 
@@ -419,7 +416,7 @@ def compare_scene(name, scene, a, renderer, flip_metric, export_bin):
     ref.render(1, seed=99)  # warm-up: JIT compilation
     m_rgba, m_s = ref.render(spp, seed=1)
     mq_rgba, mq_s = ref.render(q, seed=2)
-    mts, mts_q = as_channels(m_rgba), as_channels(mq_rgba)
+    mts, mts_q = channels(m_rgba), channels(mq_rgba)
     e = errors(eng, mts, flip_metric)
     fe = errors(eng, eng_q, flip_metric)
     fm = errors(mts, mts_q, flip_metric)

@@ -68,6 +68,11 @@ def _unzip_exr(block):
     return out.tobytes()
 
 
+def channels(rgba):
+    """An H x W x 4 RGBA array (Mitsuba's renders, as mitsuba_check.py saves them) as read_exr's channel dict."""
+    return {c: rgba[..., i] for i, c in enumerate("RGBA")}
+
+
 def write_csv(path, rows, columns):
     """rows (dicts) as a CSV with the given columns, keys beyond them ignored; written to a temporary file and
     renamed, so that an interrupted bench never leaves half a table."""

@@ -4,6 +4,7 @@
     Renderer   runs with the image read back as EXR, peak memory from /usr/bin/time, retries of the
                renderer's intermittent faults, optionally from a snapshot of the build (the accuracy benches)
     reference  a scene's ray-traced reference image, cached by scene content, spp and renderer version
+    SEED_PIPELINE  the options of the seed pipeline as first built (the defaults before 2026-12-17)
 """
 import hashlib
 import json
@@ -16,6 +17,10 @@ import time
 import zlib
 
 from .files import read_exr
+
+# filiform-render's options for the seed pipeline as first built: per-pixel lists blended back to front, the
+# binary hair shadow buffer, --lod-px 0.25, one surface sample (the benches' `_seed` / `blend-seed` rows).
+SEED_PIPELINE = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
 
 
 def run_stats(binary, scene, args, frames, workdir, name):
