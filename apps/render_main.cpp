@@ -317,6 +317,9 @@ int main(int argc, char** argv) {
             (settings.hair_shadows && settings.hair_shadow_mode == HairShadowMode::dom
                  ? std::string("every strand, thinned in the deep-opacity walk")
                  : std::string("full detail (the binary buffer is not coverage-based)")));
+    if (stats.segments > 0 && settings.hair && settings.method != Method::raytrace)
+        say("  shading: " + std::to_string(stats.points_relit) + " points' shadows looked up, the others' kept" +
+            (runs.size() > 1 ? " (the last frame)" : ""));
     if (stats.segments > 0 && stats.visibility != "lists" && settings.method != Method::raytrace) {
         say("  tiles: " + std::to_string(stats.tile_entries) + " entries in " + std::to_string(stats.tiles) +
             " tiles (" + std::to_string(stats.pool_bytes >> 20) + " MiB, " + std::to_string(stats.bands) +

@@ -7,7 +7,11 @@
 // A tip's last point is shaded in a second run, from a queue of the tip segments: lavapipe runs a branch for a
 // SIMD chunk of 8 invocations whenever one of them takes it, and a tip in about every fourth chunk cost a third
 // of the pass when each segment shaded its own.
+// The lit fractions S_i (the shadow lookups, most of the pass's cost) are kept per point in the lit buffer while the
+// shadow buffers are kept (ff_shared.h FF_LIT_TAG): a frame after the first looks up only the points whose tangent
+// the level of detail changed. A reused S_i is the stored float, so a frame is the same whether or not it reused them.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_ballot : require
 #include "ff_shared.h"
 #include "frame.glsl"
 
@@ -21,6 +25,7 @@ layout(set = 0, binding = FF_B_SHADE_SHADOW, std430) readonly buffer Shadow { fl
 layout(set = 0, binding = FF_B_SHADE_OPACITY, std430) readonly buffer Opacity { uint dom[]; };
 layout(set = 0, binding = FF_B_SHADE_INTENSITY, std430) writeonly buffer Intensity { vec4 intensity[]; };
 layout(set = 0, binding = FF_B_SHADE_TIPS, std430) buffer Tips { uint tips[]; };  // FF_TIPS_*
+layout(set = 0, binding = FF_B_SHADE_LIT, std430) buffer Lit { uint lit[]; };  // FF_LIT_*: tags, then S_i per light
 layout(push_constant) uniform PushBlock { GpuShadePush pc; };  // ff_shared.h
 
 float shadow_texel(uint i) { return shadow_map[i]; }
@@ -46,6 +51,28 @@ void main() {
         GpuHairMaterial m = materials[strand_material[seg.v.y & FF_SEG_STRAND_MASK]];
         // The first run shades the segment's first point, the second a tip's last.
         uint i = first ? ia : ib;
-        intensity[i] = vec4(shade_hair(first ? a : b, first ? tangent(q, a, b) : tangent(a, b, r), colors[i].rgb, m), 0.0);
+        vec3 p = first ? a : b, t = first ? tangent(q, a, b) : tangent(a, b, r);
+        uint tag = FF_LIT_TAG(pc.generation, first ? ia - ip : ib - ia, first ? ib - ia : in_ - ib);
+        bool kept = pc.generation != 0u && lit[i] == tag;
+        vec3 e = normalize(frame.camera.eye.xyz - p), kd = colors[i].rgb;
+        vec3 c = m.ambient.rgb;
+        if (kept) {
+            for (uint li = 0u; li < frame.counts.x; ++li) {
+                float s = uintBitsToFloat(lit[pc.point_count * (1u + li) + i]);
+                if (s > 0.0) c += s * frame.lights[li].radiance.rgb * hair_reflectance(frame.lights[li], p, t, e, kd, m);
+            }
+        } else {
+            for (uint li = 0u; li < frame.counts.x; ++li) {
+                GpuLight L = frame.lights[li];
+                float s = hair_lit_fraction(L, li, p, t);
+                if (pc.generation != 0u) lit[pc.point_count * (1u + li) + i] = floatBitsToUint(s);
+                if (s > 0.0) c += s * L.radiance.rgb * hair_reflectance(L, p, t, e, kd, m);
+            }
+            if (pc.generation != 0u) lit[i] = tag;
+        }
+        // Counted per subgroup: one atomic where a first frame looks up every point, none where it keeps them all.
+        uint relit = subgroupBallotBitCount(subgroupBallot(!kept));
+        if (relit > 0u && subgroupElect()) atomicAdd(tips[FF_TIPS_RELIT], relit);
+        intensity[i] = vec4(c, 0.0);
     }
 }

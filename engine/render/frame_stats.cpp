@@ -43,6 +43,7 @@ std::string stats_json(const FrameStats& s) {
         {"tiles_redone", s.tiles_redone},
         {"entries_occluded", s.entries_occluded},
         {"surface_refined", s.surface_refined},
+        {"points_relit", s.points_relit},
         {"device_bytes", s.device_bytes},
         {"device_allocations", s.device_allocations},
         {"lod",

@@ -82,7 +82,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, const Scene
         FF_TRY(tiles, TilePass::create(ctx, w, h, settings.fragment_budget, slots));
         r->tiles_ = std::move(tiles);
     }
-    if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count, r->gpu_->strand_count); !ok) return std::unexpected(ok.error());
+    const uint32_t lights = uint32_t(scene.lights.size());
+    if (auto ok = r->strands_.reserve_points(ctx, r->gpu_->point_count, r->gpu_->strand_count, lights); !ok)
+        return std::unexpected(ok.error());
     if (settings.lod) {
         FF_TRY(lod, LodPass::create(ctx, *r->gpu_));
         r->lod_ = std::move(lod);
@@ -196,6 +198,7 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
     // Shadow buffers depend on the lights and the geometry, not on the camera: they are made on the first
     // frame and kept unless settings.cache_shadows is off (a Renderer's scene and settings do not change; the
     // viewer makes a new one when they do).
+    if (!mesh_shadows_valid_ || !hair_shadows_valid_) strands_.shadows_changed();  // the lit fractions kept are stale
     if (!mesh_shadows_valid_)
         steps.push_back({"shadow.mesh", [this](VkCommandBuffer cmd) { shadow_.record_mesh(cmd, frame_, *gpu_); }});
     if (!hair_shadows_valid_) {
@@ -486,7 +489,8 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             case Visibility::independent: s.visibility = "independent"; break;
             case Visibility::lists: s.visibility = "lists"; break;
         }
-        if (settings_.method != Method::raytrace) s.surface_refined = surface_.refined_pixels();
+        s.surface_refined = surface_.refined_pixels();
+        if (settings_.hair) s.points_relit = strands_.relit_points(*ctx_);
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
             s.lod_strands = c.strands;

@@ -34,7 +34,7 @@ Result<StrandPass> StrandPass::create(vk::Context& ctx, uint32_t width, uint32_t
     return p;
 }
 
-Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands) {
+Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands, uint32_t lights) {
     const VkDeviceSize range = ctx.properties.limits.maxStorageBufferRange;
     VkDeviceSize tip_bytes = (VkDeviceSize(FF_TIPS_LIST) + strands) * 4;
     if (tips.size < tip_bytes) {
@@ -44,12 +44,30 @@ Result<void> StrandPass::reserve_points(vk::Context& ctx, uint32_t points, uint3
         tips = std::move(t);
     }
     VkDeviceSize need = std::max<VkDeviceSize>(VkDeviceSize(points) * 16, 16);
-    if (intensity.size >= need) return {};
-    if (need > range)
-        return fail("hair: " + std::to_string(points) + " points need more shading memory than one storage buffer holds");
-    FF_TRY(b, vk::Buffer::create(ctx, need, 0, vk::Memory::gpu, "strand intensities"));
-    intensity = std::move(b);
+    if (intensity.size < need) {
+        if (need > range)
+            return fail("hair: " + std::to_string(points) + " points need more shading memory than one storage buffer holds");
+        FF_TRY(b, vk::Buffer::create(ctx, need, 0, vk::Memory::gpu, "strand intensities"));
+        intensity = std::move(b);
+    }
+    // A tag and a lit fraction per light for every point. Where they exceed one storage buffer (8 lights on more
+    // than 3.7M points on lavapipe) nothing is kept: each frame looks the shadows up again, as the first one does.
+    const VkDeviceSize lit_bytes = VkDeviceSize(points) * (1 + lights) * 4;
+    keeps_lit = points > 0 && lights > 0 && lit_bytes <= range;
+    const VkDeviceSize lit_need = keeps_lit ? lit_bytes : 16;
+    if (lit.size < lit_need) {
+        FF_TRY(b, vk::Buffer::create(ctx, lit_need, 0, vk::Memory::gpu, "strand lit fractions"));
+        lit = std::move(b);
+        clear_lit_ = true;
+    }
     return {};
+}
+
+void StrandPass::shadows_changed() {
+    if (++lit_generation_ == FF_LIT_GENERATIONS) {
+        lit_generation_ = 1;
+        clear_lit_ = true;  // tags of the generation about to be reused
+    }
 }
 
 void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
@@ -59,20 +77,35 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
     // A strand has one tip segment in any draw list: the queue holds every tip.
     const uint32_t tip_capacity = uint32_t(tips.size / 4 - FF_TIPS_LIST);
     FF_CHECK(tip_capacity >= scene.strand_count);
-    vkCmdFillBuffer(cmd, tips.handle, FF_TIPS_COUNT * 4, 4, 0);
+    static_assert(FF_TIPS_RELIT == FF_TIPS_COUNT + 1);
+    vkCmdFillBuffer(cmd, tips.handle, FF_TIPS_COUNT * 4, 8, 0);  // the queue's count and the points relit
+    FF_CHECK_MSG(lit_generation_ > 0, "shadows_changed() precedes the first shading");
+    const uint32_t generation = keeps_lit ? lit_generation_ : 0;
+    if (keeps_lit && clear_lit_) {
+        vkCmdFillBuffer(cmd, lit.handle, 0, VkDeviceSize(scene.point_count) * 4, 0);  // tag 0: no generation
+        clear_lit_ = false;
+    }
     vk::barrier(cmd);
     using vk::at;
     shade_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_SHADE_POINTS, &scene.points), at(FF_B_SHADE_COLORS, &scene.colors),
                       at(FF_B_SHADE_SEGMENTS, &list.segments), at(FF_B_SHADE_STRAND_MAT, &scene.strand_material),
                       at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow),
                       at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity),
-                      at(FF_B_SHADE_TIPS, &tips)});
-    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity});
+                      at(FF_B_SHADE_TIPS, &tips), at(FF_B_SHADE_LIT, &lit)});
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity, scene.point_count,
+                                       generation});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.segment_count), 1, 1);
     vk::barrier(cmd);  // the tips' run reads the queue
-    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity});
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity, scene.point_count, generation});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.strand_count), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
+}
+
+uint32_t StrandPass::relit_points(vk::Context& ctx) const {
+    if (tips.size == 0) return 0;
+    uint32_t n = 0;
+    vk::download(ctx, tips, &n, 4, FF_TIPS_RELIT * 4);
+    return n;
 }
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,

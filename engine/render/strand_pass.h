@@ -22,21 +22,30 @@ public:
                      const vk::Buffer& surface_depth, uint32_t y0, uint32_t y1, uint32_t stats_slot,
                      uint32_t method);  // FF_HAIR_*
 
-    // Makes room for the per-point intensities of a scene with this many points.
-    Result<void> reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands);
+    // Makes room for the per-point intensities of a scene with this many points, and for their lit fractions
+    // under `lights` lights where those fit one storage buffer (else every frame looks them up again).
+    Result<void> reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands, uint32_t lights);
+    // The shadow buffers are made again: the lit fractions kept are stale from the next shading on.
+    void shadows_changed();
     // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
     // shadow, opacity: the composite shadow buffers and deep opacity maps (ShadowPass's).
     void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
                         const vk::Buffer& shadow, const vk::Buffer& opacity);
+    // After a frame: the points whose lit fractions its shading looked up rather than kept (FrameStats::points_relit).
+    uint32_t relit_points(vk::Context& ctx) const;
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)
     vk::Buffer tips;                 // the shading's tip queue (ff_shared.h FF_TIPS_*), a slot per strand
+    vk::Buffer lit;                  // the lit fractions kept between frames (ff_shared.h FF_LIT_*)
+    bool keeps_lit = false;          // whether `lit` holds them (false: too large for one storage buffer)
     uint32_t capacity = 0;           // nodes
     uint32_t width = 0, height = 0, max_bands = 0;
 
 private:
     vk::Pipeline pipeline_, shade_;
+    uint32_t lit_generation_ = 0;  // the shadow buffers' generation (FF_LIT_TAG); 0 before the first frame
+    bool clear_lit_ = true;        // the tags are cleared before the next shading (new buffer, or wrapped)
 };
 
 }  // namespace ff

@@ -296,17 +296,29 @@ FF_PUSH(GpuSurfacePush) {
 #define FF_B_SHADE_OPACITY 7
 #define FF_B_SHADE_INTENSITY 8
 #define FF_B_SHADE_TIPS 9
-#define FF_BINDINGS_SHADE 10
+#define FF_B_SHADE_LIT 10
+#define FF_BINDINGS_SHADE 11
 // hair_shade.comp runs twice: every drawn segment's first point, queueing the tip segments; then the queued tips'
-// last points. The tip queue: its count at FF_TIPS_COUNT, then the queued draw-list slots.
+// last points. The tip queue: its count at FF_TIPS_COUNT, the points whose lit fractions were looked up (not kept
+// from an earlier frame) at FF_TIPS_RELIT, then the queued draw-list slots.
 #define FF_SHADE_FIRST_POINTS 0u
 #define FF_SHADE_TIPS 1u
 #define FF_TIPS_COUNT 0u
-#define FF_TIPS_LIST 1u
+#define FF_TIPS_RELIT 1u
+#define FF_TIPS_LIST 2u
+// The lit fractions S_i kept between frames (they depend on the shadow buffers and the strand, not on the camera):
+// point_count tags, then each light's S_i of every point (float bits), light after light. A point's tag is
+// FF_LIT_TAG(generation, its tangent's steps back and forward along the strand, which the level of detail changes);
+// its S_i are reused while the tag matches. The renderer counts shadow-buffer generations 1..FF_LIT_GENERATIONS - 1
+// and clears the tags when it wraps; generation 0 keeps nothing (the cache did not fit).
+#define FF_LIT_GENERATIONS 65536u
+#define FF_LIT_TAG(generation, back, forward) (((generation) << 16) | ((back) << 8) | (forward))
 FF_PUSH(GpuShadePush) {
     uint segment_count;  // draw-list slots
     uint mode;           // FF_SHADE_*
     uint tip_capacity;   // slots of the tip queue (at least the scene's strands: a strand has one tip)
+    uint point_count;    // the scene's points: the lit buffer's stride
+    uint generation;     // the shadow buffers' generation, 1..FF_LIT_GENERATIONS - 1; 0: no lit buffer
 };
 
 // lod.comp
@@ -474,7 +486,7 @@ static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
 // The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
 // SPIR-V by ff_check_shaders).
-static_assert(sizeof(GpuShadePush) == 12 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuShadePush) == 20 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
 static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
 static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
 static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);

@@ -202,12 +202,54 @@ TEST_F(SetLights, EqualsAFreshRenderer) {
         bool remade = false;
         for (auto& [name, ms] : stats.passes) remade |= name == "shadow.mesh";
         EXPECT_EQ(remade, next == &moved) << "shadow buffers " << (remade ? "remade" : "kept");
+        // The lit fractions S_i follow the shadow buffers: kept for the dimmer light (its radiance is applied
+        // after them), every drawn point's looked up again for the moved one.
+        if (next == &dim) EXPECT_EQ(stats.points_relit, 0u);
+        else EXPECT_EQ(stats.points_relit, stats.lod_segments + stats.lod_strands);
         auto fresh = Renderer::create(context(), *next, *geo, settings);
         ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
         auto want = (*fresh)->render();
         ASSERT_TRUE(want.has_value()) << want.error().message;
         EXPECT_TRUE(got->rgba == want->rgba);
     }
+}
+
+// Renderer::set_camera keeps the shadow buffers and the strand points' lit fractions S_i (hair_shade.comp). A point's
+// S_i depends on its tangent, which the level of detail changes with the distance, so they are kept only where the
+// tangent is the same: a frame after a move equals a fresh renderer's frame at the new camera, to the bit, and it
+// looked up only the points whose tangent changed; a second frame at that camera looks up none.
+class SetCamera : public GpuTest {};
+
+TEST_F(SetCamera, KeepsTheLitFractionsAndEqualsAFreshRenderer) {
+    Scene scene = parse(scene_a);
+    auto geo = load_geometry(scene);
+    ASSERT_TRUE(geo.has_value()) << geo.error().message;
+    RenderSettings settings;
+    settings.shadow_res = 256;
+    Scene far = scene;
+    far.camera.eye = far.camera.target + 5.0f * (scene.camera.eye - scene.camera.target);  // coarser strands
+    auto r = Renderer::create(context(), far, *geo, settings);
+    ASSERT_TRUE(r.has_value()) << r.error().message;
+    FrameStats first;
+    ASSERT_TRUE((*r)->render(&first).has_value());
+    EXPECT_EQ(first.points_relit, first.lod_segments + first.lod_strands) << "a first frame looks up every point";
+    EXPECT_GT(first.lod_simplified, 0u) << "the far view should simplify the strands";
+    (*r)->set_camera(scene.camera);
+    FrameStats moved, again;
+    auto got = (*r)->render(&moved);
+    ASSERT_TRUE(got.has_value()) << got.error().message;
+    const uint64_t drawn = moved.lod_segments + moved.lod_strands;
+    EXPECT_GT(moved.points_relit, 0u) << "nearer, the level of detail keeps more points: their tangents changed";
+    EXPECT_LT(moved.points_relit, drawn) << "points whose tangent did not change keep their S_i";
+    auto fresh = Renderer::create(context(), scene, *geo, settings);
+    ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
+    auto want = (*fresh)->render();
+    ASSERT_TRUE(want.has_value()) << want.error().message;
+    EXPECT_TRUE(got->rgba == want->rgba) << "the frame with kept lit fractions differs from a fresh one";
+    auto same = (*r)->render(&again);
+    ASSERT_TRUE(same.has_value()) << same.error().message;
+    EXPECT_EQ(again.points_relit, 0u);
+    EXPECT_TRUE(same->rgba == want->rgba);
 }
 
 }  // namespace
