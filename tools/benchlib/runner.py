@@ -19,8 +19,10 @@ import zlib
 from .files import read_exr
 
 # filiform-render's options for the seed pipeline as first built: per-pixel lists blended back to front, the
-# binary hair shadow buffer, --lod-px 0.25, one surface sample (the benches' `_seed` / `blend-seed` rows).
-SEED_PIPELINE = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1"]
+# binary hair shadow buffer, --lod-px 0.25, one surface sample, a 3x3 PCF kernel (the benches' `_seed` /
+# `blend-seed` rows).
+SEED_PIPELINE = ["--visibility", "lists", "--hair-shadows", "binary", "--lod-px", "0.25", "--surface-spp", "1",
+                 "--pcf", "3"]
 
 
 def run_stats(binary, scene, args, frames, workdir, name):
