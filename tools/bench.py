@@ -9,7 +9,7 @@ Scenes (1280x720, 2048^2 shadow buffers):
   hair10k    10,000 strands x 32 segments on a head, spot + directional light
   hair50k    50,000 strands x 32 segments (the "dense head"), full detail and with level of detail;
              the default settings (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3
-             at edges, --pcf 1) and the seed pipeline as first built (`_seed`, also for hair10k: per-pixel
+             at edges) and the seed pipeline as first built (`_seed`, also for hair10k: per-pixel
              lists, the binary hair shadow buffer, --lod-px 0.25, one surface sample, --pcf 3: the
              defaults before 2026-12-17), each as whole frames (shadow buffers remade) and as static frames (`_static`:
              shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`: one frame in a

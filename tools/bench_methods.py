@@ -181,7 +181,7 @@ def _suffixed(err):
 # Methods and settings: (method label, setting label, CLI arguments).
 
 def main_configs(rt_spps=(1, 4, 16, 64)):
-    # blend: the defaults (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3 at edges, --pcf 1);
+    # blend: the defaults (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3 at edges);
     # blend-seed: the seed pipeline as first built (per-pixel lists back to front, the binary hair shadow buffer,
     # --lod-px 0.25, one surface sample, --pcf 3: the defaults before 2026-12-17), the baseline row; blend-lists: the lists
     # with the other defaults, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.

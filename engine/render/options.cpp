@@ -140,7 +140,7 @@ std::vector<SettingOption> make_table() {
     t.push_back(uint_option("--shadow-res", "N", &RenderSettings::shadow_res, 16, 16384,
                             "shadow-buffer resolution (default 2048; at most the device's largest image)"));
     t.push_back(uint_option("--pcf", "K", &RenderSettings::pcf, 1, 15,
-                            "percentage-closer filter kernel, texels (default 1: bilinear; the seed pipeline had 3)"));
+                            "percentage-closer filter kernel, texels (default 3)"));
     t.push_back(choice_option("--method", "M", &RenderSettings::method,
                               {{"blend", Method::blend}, {"unsorted", Method::unsorted}, {"zbuffer", Method::zbuffer},
                                {"wboit", Method::wboit}, {"raytrace", Method::raytrace}},

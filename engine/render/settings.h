@@ -37,7 +37,7 @@ struct RenderSettings {
     uint32_t raytrace_spp = 16;      // reference: samples per pixel, a square (1, 4, 16, ..., 1024)
     SurfacePath surfaces = SurfacePath::automatic;  // automatic: ray queries on a GPU that has them, else the BVH
     uint32_t shadow_res = 2048;      // texels per side of every shadow buffer
-    uint32_t pcf = 1;                // percentage-closer filter kernel, texels per side (1: bilinear)
+    uint32_t pcf = 3;                // percentage-closer filter kernel, texels per side
     uint32_t surface_spp = 3;        // surface samples per pixel, per axis (stratified), where surface_aa says
     SurfaceAa surface_aa = SurfaceAa::edges;
     Visibility visibility = Visibility::mask;  // the most accurate; lists: the baseline (README "Strand visibility")
