@@ -11,9 +11,9 @@ Scenes (1280x720, 2048^2 shadow buffers):
              the default settings (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3
              at edges) and the seed pipeline as first built (`_seed`, also for hair10k: per-pixel
              lists, the binary hair shadow buffer, --lod-px 0.25, one surface sample, --pcf 3: the
-             defaults before 2026-12-17), each as whole frames (shadow buffers remade) and as static frames (`_static`:
-             shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`: one frame in a
-             fresh process, start-up included: the row's wall_ms is the process's)
+             defaults before 2026-12-17), each as whole frames (shadow buffers remade) and as static
+             frames (`_static`: shadow buffers kept, as in the viewer), and one-shot runs (`_oneshot`:
+             one frame in a fresh process, start-up included: the row's wall_ms is the process's)
 Each configuration runs `filiform-render --frames N --stats` (frame 1 is a warm-up: lavapipe compiles
 shaders on first use; the reported numbers are per-pass medians of frames 2..N). Timings on a
 shared CPU are noisy: compare configurations measured in one run, as ratios.

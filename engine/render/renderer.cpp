@@ -490,7 +490,7 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             case Visibility::lists: s.visibility = "lists"; break;
         }
         s.surface_refined = surface_.refined_pixels();
-        if (settings_.hair) s.points_relit = strands_.relit_points(*ctx_);
+        if (settings_.hair && gpu_->segment_count > 0) s.points_relit = strands_.relit_points(*ctx_);  // (else no shading ran)
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
             s.lod_strands = c.strands;
