@@ -206,11 +206,9 @@ TEST_F(SetLights, EqualsAFreshRenderer) {
         // after them), every drawn point's looked up again for the moved one.
         if (next == &dim) EXPECT_EQ(stats.points_relit, 0u);
         else EXPECT_EQ(stats.points_relit, stats.lod_segments + stats.lod_strands);
-        auto fresh = Renderer::create(context(), *next, *geo, settings);
-        ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
-        auto want = (*fresh)->render();
-        ASSERT_TRUE(want.has_value()) << want.error().message;
-        EXPECT_TRUE(got->rgba == want->rgba);
+        const FrameImage want = render(*next, *geo, settings);  // a fresh renderer's frame (support.h)
+        ASSERT_FALSE(want.rgba.empty());
+        EXPECT_TRUE(got->rgba == want.rgba);
     }
 }
 
@@ -241,15 +239,13 @@ TEST_F(SetCamera, KeepsTheLitFractionsAndEqualsAFreshRenderer) {
     const uint64_t drawn = moved.lod_segments + moved.lod_strands;
     EXPECT_GT(moved.points_relit, 0u) << "nearer, the level of detail keeps more points: their tangents changed";
     EXPECT_LT(moved.points_relit, drawn) << "points whose tangent did not change keep their S_i";
-    auto fresh = Renderer::create(context(), scene, *geo, settings);
-    ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
-    auto want = (*fresh)->render();
-    ASSERT_TRUE(want.has_value()) << want.error().message;
-    EXPECT_TRUE(got->rgba == want->rgba) << "the frame with kept lit fractions differs from a fresh one";
+    const FrameImage want = render(scene, *geo, settings);  // a fresh renderer's frame (support.h)
+    ASSERT_FALSE(want.rgba.empty());
+    EXPECT_TRUE(got->rgba == want.rgba) << "the frame with kept lit fractions differs from a fresh one";
     auto same = (*r)->render(&again);
     ASSERT_TRUE(same.has_value()) << same.error().message;
     EXPECT_EQ(again.points_relit, 0u);
-    EXPECT_TRUE(same->rgba == want->rgba);
+    EXPECT_TRUE(same->rgba == want.rgba);
 }
 
 }  // namespace
