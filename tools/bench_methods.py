@@ -183,8 +183,9 @@ def _suffixed(err):
 def main_configs(rt_spps=(1, 4, 16, 64)):
     # blend: the defaults (masks on screen tiles, deep opacity maps, --lod-px 0.1, surfaces 3x3 at edges);
     # blend-seed: the seed pipeline as first built (per-pixel lists back to front, the binary hair shadow buffer,
-    # --lod-px 0.25, one surface sample, --pcf 3: the defaults before 2026-12-17), the baseline row; blend-lists: the lists
-    # with the other defaults, whose per-pixel limit the k-buffers are; independent: Eq. 13.5 on the tiles.
+    # --lod-px 0.25, one surface sample, --pcf 3: the defaults before 2026-12-17), the baseline row;
+    # blend-lists: the lists with the other defaults, whose per-pixel limit the k-buffers are; independent:
+    # Eq. 13.5 on the tiles.
     c = [("blend", "mask (default)", [])]
     c += [("blend-seed", "lists, binary, lod 0.25, 1 spp, pcf 3", SEED_PIPELINE)]
     c += [("blend-lists", "lists K=32", ["--visibility", "lists"])]
