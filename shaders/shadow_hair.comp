@@ -9,7 +9,8 @@
 //    complemented bits (ff_shared.h): atomicMax on them finds the nearest.
 //  mode FF_HAIR_MAP_OPACITY: deep opacity maps (Yuksel & Keyser 2008). Each texel the segment
 //    crosses receives the optical depth -ln(1 - c) of the segment's coverage c of that texel
-//    (its width times its length inside the texel, over the texel's area, times its opacity),
+//    (its width times its length inside the texel, over the texel's area, times its opacity; a strand wider
+//    than FF_DOM_SWEEP_WIDTH texels: its exact area in the texel, sweep_band),
 //    into the layer its depth falls in, counted from the texel's nearest hair depth (shadow.glsl). Optical depth
 //    adds where transmittance multiplies; it is stored in fixed point (FF_DOM_SCALE) for uint atomics.
 #extension GL_GOOGLE_include_directive : require
@@ -76,6 +77,66 @@ void flush(GpuLight L, uint res, Run r) {
     }
 }
 
+// A strand wider than this (texels) is swept (sweep_band): a thinner one's centre-line walk keeps its area
+// exactly, but one of 0.7 texels or more can put more than a texel's area into one texel along a diagonal, where
+// coverage is capped.
+const float FF_DOM_SWEEP_WIDTH = 0.7;
+
+// Wide strands in the deep-opacity walks: the segment's band, w texels wide across its centre line ta -> tb,
+// swept column by column along its major axis, each texel receiving its exact share of the band's area in one
+// deposit. Spreading m texels across a walked centre line instead let two of them round to one texel on an
+// oblique line (a 1.5-texel strand at 45 degrees cast half its shadow) and split one texel's coverage between
+// neighbouring steps, combined as independent occluders. The band's cross-section in a column is
+// [lo(u), lo(u) + hv], lo linear in u.
+// g(z) = integral of clamp(t, 0, hv) dt from 0 to z.
+float band_g(float z, float hv) { return z <= 0.0 ? 0.0 : z <= hv ? 0.5 * z * z : hv * (z - 0.5 * hv); }
+// Integral over u in [0, du] of clamp(y - lo(u), 0, hv), with z0 = y - lo(0), z1 = y - lo(du).
+float band_below(float z0, float z1, float du, float hv) {
+    return abs(z0 - z1) > 1e-6 ? du * (band_g(z0, hv) - band_g(z1, hv)) / (z0 - z1) : du * clamp(z0, 0.0, hv);
+}
+
+void sweep_band(GpuLight L, uint res, vec2 ta, vec2 tb, vec4 qa, vec4 qb, float w, float opacity, bool spot) {
+    vec2 d = tb - ta;
+    bool xmajor = abs(d.x) >= abs(d.y);
+    // (u, v): u along the major axis, v along the minor one.
+    vec2 a = xmajor ? ta : ta.yx, b = xmajor ? tb : tb.yx;
+    if (a.x > b.x) {
+        vec2 t = a;
+        a = b;
+        b = t;
+        vec4 q = qa;
+        qa = qb;
+        qb = q;
+    }
+    float du_total = b.x - a.x;
+    float slope = du_total > 1e-6 ? (b.y - a.y) / du_total : 0.0;
+    float hv = w * sqrt(1.0 + slope * slope);  // the band's extent along v
+    // The segment owns the columns whose centres lie in [a.x, b.x), and covers each whole with its line
+    // extended: consecutive segments of a strand own disjoint columns that tile its length, so no column of a
+    // joint gets two partial deposits (which would combine as independent occluders and lose area).
+    // A segment too short to own a column (a whole short strand, or one seen almost end-on) deposits its own
+    // extent in the column of its midpoint instead, so that it still casts its area.
+    int c0 = int(ceil(a.x - 0.5)), c1 = int(ceil(b.x - 0.5)) - 1;
+    const bool own = c0 <= c1;
+    if (!own) c0 = c1 = int(floor(0.5 * (a.x + b.x)));
+    for (int c = c0; c <= c1 && c - c0 < 16384; ++c) {
+        float u0 = own ? float(c) : a.x, u1 = own ? float(c + 1) : b.x, du = u1 - u0;
+        float lo0 = a.y + slope * (u0 - a.x) - 0.5 * hv, lo1 = lo0 + slope * du;
+        float t = du_total > 1e-6 ? clamp((0.5 * (u0 + u1) - a.x) / du_total, 0.0, 1.0) : 0.5;
+        float z = spot ? 1.0 / mix(1.0 / qa.w, 1.0 / qb.w, t) : mix(qa.w, qb.w, t);
+        float depth = max((z - L.depth.x) / (L.depth.y - L.depth.x), 0.0);
+        int r0 = int(floor(min(lo0, lo1))), r1 = int(floor(max(lo0, lo1) + hv));
+        float below = band_below(float(r0) - lo0, float(r0) - lo1, du, hv);  // 0: nothing lies below row r0
+        for (int r = r0; r <= r1 && r - r0 < 128; ++r) {
+            float above = band_below(float(r + 1) - lo0, float(r + 1) - lo1, du, hv);
+            float area = above - below;
+            below = above;
+            ivec2 texel = xmajor ? ivec2(c, r) : ivec2(r, c);
+            deposit(L, res, texel, depth, pc.mode == FF_HAIR_MAP_DEPTH ? 1.0 : min(area, 1.0) * opacity);
+        }
+    }
+}
+
 void draw_segment(uint s, float thin_widen, inout Run run) {
     GpuLight L = frame.lights[pc.light];
     uint res = pc.res;
@@ -117,6 +178,14 @@ void draw_segment(uint s, float thin_widen, inout Run run) {
         w *= sqrt(1.0 + slope * slope);
         m = int(clamp(ceil(w), 1.0, 32.0));
         w_edge = m == 1 ? w : min(0.5 * (w - float(m) + 2.0), 1.0);
+    }
+    if (pc.mode != FF_HAIR_MAP_DEPTH && w > FF_DOM_SWEEP_WIDTH && line_len >= 1e-6) {
+        // Wider than FF_DOM_SWEEP_WIDTH: each texel's exact share, in one deposit per segment (sweep_band). Both
+        // deep-opacity walks take this path alike, so the nearest depths cover every texel deposited into.
+        flush(L, res, run);
+        run.m = 0;
+        sweep_band(L, res, ta, tb, qa, qb, min(w, 32.0), opacity, spot);
+        return;
     }
     if (line_len < 1e-6) {
         // Seen end-on from the light: a disc of diameter w.

@@ -111,6 +111,53 @@ TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
 
 INSTANTIATE_TEST_SUITE_P(Widths, DomThinShadow, ::testing::Values(0.1f, 0.3f, 1.0f, 2.0f));
 
+// The same for a strand oblique in the light's map (35 degrees to its axes: the strand runs along x + z,
+// its shadow along the image's diagonal), within 2%: a walk that spread a wide strand over texels one
+// texel apart across its centre line cast 0.92 / 0.65 / 0.97 / 0.74 of the area at 1 / 1.5 / 2.5 / 3.5
+// texels (offsets rounding to one texel, one texel's coverage split between steps and combined as
+// independent occluders); the straight strand above never showed it.
+class DomObliqueShadow : public GpuTest, public ::testing::WithParamInterface<float> {};
+
+TEST_P(DomObliqueShadow, DarkeningIntegratesToShadowArea) {
+    const float w_texels = GetParam();
+    const uint32_t W = 128, H = 96, res = 128;
+    const float unit = 0.125f;
+    DomScene d(W, H, unit, 40.0f);
+    const float h = 4.0f;
+    // Points (t, h, t - h): the light (along (0, -1, 1)) casts them to (t, 0, t) on the ground.
+    d.b.strand(line({-10.0f, h, -10.0f - h}, {10.0f, h, 10.0f - h}, 32), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
+    const float thickness = w_texels * d.hair_texel(dom_settings(res));
+    for (auto& t : d.b.g.strands.thickness) t = thickness;
+
+    RenderSettings none = dom_settings(res);
+    none.hair_shadows = false;
+    FrameImage lit = render(d.scene, d.b.g, none);
+    FrameImage dom = render(d.scene, d.b.g, dom_settings(res));
+    ASSERT_FALSE(dom.rgba.empty());
+
+    // Per column, the darkening of the rows within 12 of the shadow's centre line (the strand's own image
+    // is 32 rows away). The shadow is a band of width thickness x sqrt(3/4) x sqrt(2) across the diagonal,
+    // sqrt(3) x thickness high in a column.
+    double got = 0.0;
+    int columns = 0;
+    for (int x = 24; x < 104; ++x) {
+        const float wx = (float(x) + 0.5f) * unit - 0.5f * float(W) * unit;
+        const int row = int((wx + 0.5f * float(H) * unit) / unit);
+        if (row - 12 < 0 || row + 12 >= int(H)) continue;
+        columns++;
+        for (int y = row - 12; y <= row + 12; ++y) {
+            const float l = lit.rgba[y * W + x].g, v = dom.rgba[y * W + x].g;
+            if (l > 1e-4f) got += (1.0 - v / l) * double(unit) * unit;
+        }
+    }
+    ASSERT_GT(columns, 60);
+    const double expected = std::sqrt(3.0) * double(thickness) * columns * unit;
+    EXPECT_NEAR(got / expected, 1.0, 0.02) << "w = " << w_texels << " texels: darkening " << got << ", area " << expected;
+    if (HasFailure()) std::printf("images in %s\n", dump_images("DomObliqueShadow", dom, &lit).c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, DomObliqueShadow, ::testing::Values(0.3f, 1.0f, 1.5f, 2.5f, 3.5f));
+
 // The same under a spot light straight above, the strand 37 degrees off its axis (measured across the
 // strand): the light's view is a perspective one, where a round strand's silhouette is wider than its
 // diameter's image by sqrt(1 + slope^2) (1.25 here). The shadow on the ground is the strip between the
