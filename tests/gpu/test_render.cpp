@@ -407,16 +407,19 @@ TEST_F(ShadowStrandOnPlane, ShadowUnderStrand) {
     const float lit = albedo.g * (0.1f + std::sqrt(0.5f)), dark = albedo.g * 0.1f;
     int bad = 0;
     for (int x = 24; x < 104 && bad < 8; ++x) {
-        int darkest = -1;
+        // The shadow's centre is the darkening's centroid (its core is flat where no light passes: the row of
+        // the darkest value is then any of the core's).
         float v = INFINITY;
+        double sum = 0.0, moment = 0.0;
         for (int y = 32; y < int(H); ++y) {  // below the strand's own image (rows 26-29)
-            if (px(img, x, y).g < v) {
-                v = px(img, x, y).g;
-                darkest = y;
-            }
+            const float g = px(img, x, y).g;
+            v = std::min(v, g);
+            sum += std::max(0.0f, lit - g);
+            moment += double(y) * std::max(0.0f, lit - g);
         }
-        if (std::abs(darkest - shadow_row) > 1) {
-            ADD_FAILURE() << "column " << x << ": darkest row " << darkest << ", expected " << shadow_row << " +-1";
+        const double centre = sum > 0.0 ? moment / sum : -1.0;
+        if (std::abs(centre - shadow_row) > 1.0) {
+            ADD_FAILURE() << "column " << x << ": shadow centre at row " << centre << ", expected " << shadow_row << " +-1";
             ++bad;
         }
         // Most of the light blocked in the core of a 4.2-unit-wide shadow.
