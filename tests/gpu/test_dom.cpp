@@ -54,6 +54,23 @@ RenderSettings dom_settings(uint32_t res) {
     return r;
 }
 
+// Sets every strand's diameter to w deep-opacity texels (the maps' bounds do not depend on it); returns it.
+float set_width_texels(DomScene& d, float w, uint32_t res) {
+    const float thickness = w * d.hair_texel(dom_settings(res));
+    for (auto& t : d.b.g.strands.thickness) t = thickness;
+    return thickness;
+}
+
+// The scene rendered without hair shadows (every ground pixel's lit value) and with deep opacity maps.
+struct LitAndDom {
+    FrameImage lit, dom;
+};
+LitAndDom render_lit_and_dom(const DomScene& d, uint32_t res) {
+    RenderSettings none = dom_settings(res);
+    none.hair_shadows = false;
+    return {render(d.scene, d.b.g, none), render(d.scene, d.b.g, dom_settings(res))};
+}
+
 // Total darkening of the ground, in pixels: sum over pixels of 1 - S, away from the strands' own
 // image (rows [skip0, skip1)).
 double darkening(const FrameImage& lit, const FrameImage& img, int skip0, int skip1) {
@@ -83,13 +100,8 @@ TEST_P(DomThinShadow, DarkeningIntegratesToShadowArea) {
     DomScene d(W, H, unit, 40.0f);
     const float zs = -3.0f, h = 4.0f, half = 0.5f * float(W) * unit + 2.0f;
     d.b.strand(line({-half, h, zs}, {half, h, zs}, 16), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
-    const float thickness = w_texels * d.hair_texel(dom_settings(res));  // the bounds do not depend on the thickness
-    for (auto& t : d.b.g.strands.thickness) t = thickness;
-
-    RenderSettings none = dom_settings(res);
-    none.hair_shadows = false;
-    FrameImage lit = render(d.scene, d.b.g, none);
-    FrameImage dom = render(d.scene, d.b.g, dom_settings(res));
+    const float thickness = set_width_texels(d, w_texels, res);
+    const auto [lit, dom] = render_lit_and_dom(d, res);
     RenderSettings bin = dom_settings(res);
     bin.hair_shadow_mode = HairShadowMode::binary;
     FrameImage binary = render(d.scene, d.b.g, bin);
@@ -126,13 +138,8 @@ TEST_P(DomObliqueShadow, DarkeningIntegratesToShadowArea) {
     const float h = 4.0f;
     // Points (t, h, t - h): the light (along (0, -1, 1)) casts them to (t, 0, t) on the ground.
     d.b.strand(line({-10.0f, h, -10.0f - h}, {10.0f, h, 10.0f - h}, 32), 0.01f, glm::vec3(0.5f), 0.0f, d.mat);
-    const float thickness = w_texels * d.hair_texel(dom_settings(res));
-    for (auto& t : d.b.g.strands.thickness) t = thickness;
-
-    RenderSettings none = dom_settings(res);
-    none.hair_shadows = false;
-    FrameImage lit = render(d.scene, d.b.g, none);
-    FrameImage dom = render(d.scene, d.b.g, dom_settings(res));
+    const float thickness = set_width_texels(d, w_texels, res);
+    const auto [lit, dom] = render_lit_and_dom(d, res);
     ASSERT_FALSE(dom.rgba.empty());
 
     // Per column, the darkening of the rows within 12 of the shadow's centre line (the strand's own image
@@ -181,10 +188,7 @@ TEST_P(DomSpotShadow, DarkeningIntegratesToSilhouetteShadow) {
     const float zs = -3.0f, h = 2.0f, half = 14.0f;  // its shadow spans the view's width (x 1.5)
     d.b.strand(line({-half, h, zs}, {half, h, zs}, 32), thickness, glm::vec3(0.5f), 0.0f, d.mat);
 
-    RenderSettings none = dom_settings(256);
-    none.hair_shadows = false;
-    FrameImage lit = render(d.scene, d.b.g, none);
-    FrameImage dom = render(d.scene, d.b.g, dom_settings(256));
+    const auto [lit, dom] = render_lit_and_dom(d, 256);
     ASSERT_FALSE(dom.rgba.empty());
 
     // Exact shadow: in the plane across the strand (y, z), the tangent lines from the light to the circle
