@@ -54,7 +54,8 @@ void main() {
         vec3 p = first ? a : b, t = first ? tangent(q, a, b) : tangent(a, b, r);
         uint tag = FF_LIT_TAG(pc.generation, first ? ia - ip : ib - ia, first ? ib - ia : in_ - ib);
         bool kept = pc.generation != 0u && lit[i] == tag;
-        vec3 e = normalize(frame.camera.eye.xyz - p), kd = colors[i].rgb;
+        vec4 col = colors[i];
+        vec3 e = normalize(frame.camera.eye.xyz - p), kd = col.rgb;
         vec3 c = m.ambient.rgb;
         if (kept) {
             for (uint li = 0u; li < frame.counts.x; ++li) {
@@ -73,6 +74,6 @@ void main() {
         // Counted per subgroup: one atomic where a first frame looks up every point, none where it keeps them all.
         uint relit = subgroupBallotBitCount(subgroupBallot(!kept));
         if (relit > 0u && subgroupElect()) atomicAdd(tips[FF_TIPS_RELIT], relit);
-        intensity[i] = vec4(c, 0.0);
+        intensity[i] = vec4(c, col.a);  // with the opacity, which the tile pass then reads in the same load
     }
 }

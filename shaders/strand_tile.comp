@@ -38,9 +38,8 @@
 
 layout(local_size_x = FF_STRAND_TILE * FF_STRAND_TILE) in;
 layout(set = 0, binding = FF_B_TILE_POINTS, std430) readonly buffer Points { vec4 points[]; };
-layout(set = 0, binding = FF_B_TILE_COLORS, std430) readonly buffer Colors { vec4 colors[]; };
 layout(set = 0, binding = FF_B_TILE_SEGMENTS, std430) readonly buffer Segments { GpuDrawSegment segments[]; };
-layout(set = 0, binding = FF_B_TILE_INTENSITY, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp
+layout(set = 0, binding = FF_B_TILE_INTENSITY, std430) readonly buffer Intensity { vec4 intensity[]; };  // hair_shade.comp: rgb, opacity
 layout(set = 0, binding = FF_B_TILE_SURF_COLOR, std430) readonly buffer SurfColor { vec4 surface_color[]; };
 layout(set = 0, binding = FF_B_TILE_SURF_DEPTH, std430) readonly buffer SurfDepth { float surface_depth[]; };
 layout(set = 0, binding = FF_B_TILE_COUNTS, std430) readonly buffer Counts { uint counts[]; };
@@ -257,8 +256,10 @@ void main() {
             // The caps' bounds: a cap is evaluated only at the pixels it may reach (one or two at a strand's end).
             vec4 cap0_box = cap_bounds(r.f.q3, r.f.c00, r.f.c01, r.f.c02, r.f.q0);
             vec4 cap1_box = cap_bounds(r.f.q1, r.f.c10, r.f.c11, r.f.c12, r.f.q2);
-            vec3 I0 = intensity[r.i0].rgb, I1 = intensity[r.i1].rgb;
-            float o0 = colors[r.i0].a, o1 = colors[r.i1].a;
+            // Intensity and opacity in one load per end (hair_shade.comp).
+            vec4 J0 = intensity[r.i0], J1 = intensity[r.i1];
+            vec3 I0 = J0.rgb, I1 = J1.rgb;
+            float o0 = J0.a, o1 = J1.a;
             while (cand != uvec2(0u)) {
                 {
                     uint p = cand.x != 0u ? uint(findLSB(cand.x)) : 32u + uint(findLSB(cand.y));

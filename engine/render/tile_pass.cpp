@@ -193,10 +193,10 @@ void TilePass::record_resolve(VkCommandBuffer cmd, const vk::Buffer& frame, cons
     push.max_per_pixel = max_per_pixel;
     push.mode = run;
     push.prefix = prefix;
-    // Without hair the segments, colours and intensities are never read; any buffer binds.
+    // Without hair the segments and intensities are never read; any buffer binds.
     const vk::Buffer& seg = list ? list->segments : scene.points;
     using vk::at;
-    tile_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_TILE_POINTS, &scene.points), at(FF_B_TILE_COLORS, &scene.colors),
+    tile_.bind(cmd, {at(FF_B_FRAME, &frame), at(FF_B_TILE_POINTS, &scene.points),
                      at(FF_B_TILE_SEGMENTS, &seg), at(FF_B_TILE_INTENSITY, &intensity),
                      at(FF_B_TILE_SURF_COLOR, &surface_color), at(FF_B_TILE_SURF_DEPTH, &surface_depth),
                      at(FF_B_TILE_COUNTS, &counts), at(FF_B_TILE_OFFSETS, &offsets), at(FF_B_TILE_ENTRIES, &entries),

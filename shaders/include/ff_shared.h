@@ -455,19 +455,18 @@ FF_PUSH(GpuStrandPush) {
 #define FF_BINDINGS_SORT 4
 // strand_tile.comp
 #define FF_B_TILE_POINTS 1
-#define FF_B_TILE_COLORS 2
-#define FF_B_TILE_SEGMENTS 3
-#define FF_B_TILE_INTENSITY 4
-#define FF_B_TILE_SURF_COLOR 5
-#define FF_B_TILE_SURF_DEPTH 6
-#define FF_B_TILE_COUNTS 7
-#define FF_B_TILE_OFFSETS 8
-#define FF_B_TILE_ENTRIES 9
-#define FF_B_TILE_OUT_COLOR 10
-#define FF_B_TILE_OUT_DEPTH 11
-#define FF_B_TILE_STATS 12
-#define FF_B_TILE_REDO 13
-#define FF_BINDINGS_TILE 14
+#define FF_B_TILE_SEGMENTS 2
+#define FF_B_TILE_INTENSITY 3
+#define FF_B_TILE_SURF_COLOR 4
+#define FF_B_TILE_SURF_DEPTH 5
+#define FF_B_TILE_COUNTS 6
+#define FF_B_TILE_OFFSETS 7
+#define FF_B_TILE_ENTRIES 8
+#define FF_B_TILE_OUT_COLOR 9
+#define FF_B_TILE_OUT_DEPTH 10
+#define FF_B_TILE_STATS 11
+#define FF_B_TILE_REDO 12
+#define FF_BINDINGS_TILE 13
 
 // Triangles, global ids: 3 consecutive vec4 positions (w of the first = mesh index) and 3 normals.
 // Per mesh: albedo.
