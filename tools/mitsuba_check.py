@@ -126,11 +126,14 @@ def write_curves(path, header, arrays):
 class MitsubaReference:
     """A Mitsuba scene built from an export, and the integrator that shades it as raytrace.comp does."""
 
-    def __init__(self, export_path, work_dir=None, variant="llvm_ad_rgb"):
+    def __init__(self, export_path, work_dir=None, variant="llvm_ad_rgb", hair_shadows=True):
+        """hair_shadows False: strands occlude no shadow ray (meshes still do), as filiform-render --hair-shadows
+        none; comparing the two separates an image's hair-shadow error from the rest."""
         import drjit as dr
         import mitsuba as mi
         mi.set_variant(variant)
         self.dr, self.mi = dr, mi
+        self.hair_shadows = hair_shadows
         self.header, arrays = read_export(export_path)
         h = self.header
         work_dir = work_dir or os.path.dirname(os.path.abspath(export_path))
@@ -241,13 +244,14 @@ class MitsubaReference:
 
     def _occluded_from_hair(self, scene, o, l, tmax, strand, local, active):
         """Shadow ray from a strand's axis point: True where a mesh or any segment other than the strand's own
-        segment and its neighbours lies within tmax. Skipped hits are stepped over by re-casting beyond them."""
+        segment and its neighbours lies within tmax (without hair shadows: a mesh). Skipped hits are stepped over
+        by re-casting beyond them."""
         dr, mi = self.dr, self.mi
         blocked = mi.Bool(False)
         searching = mi.Bool(active)
         origin = mi.Point3f(o)
         remaining = mi.Float(tmax)
-        for _ in range(6):
+        for _ in range(6 if self.hair_shadows else 64):
             ray = mi.Ray3f(origin, l)
             ray.maxt = remaining
             pi = scene.ray_intersect_preliminary(ray, active=searching)
@@ -257,6 +261,8 @@ class MitsubaReference:
             l2 = dr.gather(mi.UInt32, self.seg["local"], pi.prim_index, hit & ~is_mesh)
             near = (s2 == strand) & ((l2 + 1 == local) | (l2 == local) | (l2 == local + 1))
             skip = hit & ~is_mesh & near
+            if not self.hair_shadows:
+                skip = hit & ~is_mesh  # every strand is stepped over: only meshes occlude
             blocked |= hit & ~skip
             step = pi.t + 1e-5 * (1.0 + pi.t)
             origin = dr.select(skip, origin + l * step, origin)
@@ -310,7 +316,10 @@ class MitsubaReference:
             test = is_mesh & cone & (ndl > 0)
             sray = mi.Ray3f(q, l)
             sray.maxt = tmax
-            occ = scene.ray_test(sray, active=test)
+            if self.hair_shadows:
+                occ = scene.ray_test(sray, active=test)
+            else:  # meshes only (no strand is the ray's own: strand index ~0)
+                occ = self._occluded_from_hair(scene, q, l, tmax, mi.UInt32(0xFFFFFFFF), mi.UInt32(0), test)
             lit = test & ~occ
             Lm += dr.select(lit, mi.Color3f(light["radiance"]) * albedo * ndl, 0.0)
         L = dr.select(is_mesh, Lm, L)
@@ -383,7 +392,7 @@ class MitsubaReference:
 
 def render_mode(a):
     """--render EXPORT: Mitsuba at each of --spp, written to PREFIX_<spp>.npy with PREFIX.json (times)."""
-    ref = MitsubaReference(a.render)
+    ref = MitsubaReference(a.render, hair_shadows=a.hair_shadows != "none")
     if a.warmup:
         ref.render(1, seed=99)  # the JIT compiles its kernels (cached on disk across runs)
     times = {}
@@ -470,6 +479,9 @@ def main():
     ap.add_argument("--out-prefix", help="--render: output prefix (PREFIX_<spp>.npy, PREFIX.json)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--warmup", action="store_true", help="--render: a 1-spp render first (JIT compilation)")
+    ap.add_argument("--hair-shadows", choices=["on", "none"], default="on",
+                    help="--render: none lets strands occlude no shadow ray (compare with filiform-render "
+                         "--hair-shadows none: the image's error without its hair shadows)")
     ap.add_argument("--own-flip", action="store_true", help="use tools/flip.py even if flip_evaluator is importable")
     a = ap.parse_args()
     if a.render:
