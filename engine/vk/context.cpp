@@ -165,6 +165,18 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
         dev_ext.push_back(VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME);
     }
     if (options.swapchain) dev_ext.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    // On a CPU device the device's memory is the host's: importing our own allocations lets them use huge pages
+    // (lavapipe's own are shared-memory mappings, which the kernel backs with 4 KiB pages only).
+    const bool import_host = ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+                             has_extension(exts, VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME) && !std::getenv("FF_NO_HUGE_PAGES");
+    if (import_host) {
+        dev_ext.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
+        VkPhysicalDeviceExternalMemoryHostPropertiesEXT hp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_MEMORY_HOST_PROPERTIES_EXT};
+        VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        p2.pNext = &hp;
+        vkGetPhysicalDeviceProperties2(ctx->physical, &p2);
+        ctx->host_import_alignment = std::max<VkDeviceSize>(hp.minImportedHostPointerAlignment, 1);
+    }
 
     VkPhysicalDeviceRayQueryFeaturesKHR rq{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
     rq.rayQuery = VK_TRUE;
@@ -202,6 +214,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
 
 #define FF_LOAD(member, name) ctx->member = (decltype(ctx->member))vkGetDeviceProcAddr(ctx->device, name)
     FF_LOAD(cmd_push_descriptor_set, "vkCmdPushDescriptorSetKHR");
+    if (ctx->host_import_alignment) FF_LOAD(get_host_pointer_properties, "vkGetMemoryHostPointerPropertiesEXT");
     if (ctx->has_ray_query) {
         FF_LOAD(get_as_build_sizes, "vkGetAccelerationStructureBuildSizesKHR");
         FF_LOAD(create_as, "vkCreateAccelerationStructureKHR");

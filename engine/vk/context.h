@@ -46,6 +46,9 @@ public:
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory{};
     bool has_ray_query = false;  // VK_KHR_ray_query + VK_KHR_acceleration_structure enabled
+    // A CPU device (lavapipe) with VK_EXT_external_memory_host: large buffers live in host memory of our own,
+    // backed by transparent huge pages (vk::Buffer::create). 0: not used.
+    VkDeviceSize host_import_alignment = 0;
     bool validation = false;
     std::string device_name;
 
@@ -71,6 +74,7 @@ public:
 
     // Extension entry points (loaded once).
     PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
+    PFN_vkGetMemoryHostPointerPropertiesEXT get_host_pointer_properties = nullptr;
     PFN_vkGetAccelerationStructureBuildSizesKHR get_as_build_sizes = nullptr;
     PFN_vkCreateAccelerationStructureKHR create_as = nullptr;
     PFN_vkDestroyAccelerationStructureKHR destroy_as = nullptr;

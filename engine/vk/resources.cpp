@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <sys/mman.h>
+
 #include "vk/spirv_interface.h"
 
 namespace ff::vk {
@@ -18,6 +20,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         std::swap(handle, o.handle);
         std::swap(memory_, o.memory_);
         std::swap(memory_bytes_, o.memory_bytes_);
+        std::swap(host_memory_, o.host_memory_);
         std::swap(size, o.size);
         std::swap(mapped, o.mapped);
         std::swap(address, o.address);
@@ -34,6 +37,8 @@ void Buffer::reset() {
             ctx_->note_device_memory(-int64_t(memory_bytes_));
         }
     }
+    std::free(host_memory_);
+    host_memory_ = nullptr;
     ctx_ = nullptr;
     handle = VK_NULL_HANDLE;
     memory_ = VK_NULL_HANDLE;
@@ -43,13 +48,26 @@ void Buffer::reset() {
     address = 0;
 }
 
+namespace {
+// Buffers at least this large, on a CPU device that imports host memory, get memory of our own backed by
+// transparent huge pages (2 MiB): lavapipe's own allocations are shared-memory mappings, which the kernel backs
+// with 4 KiB pages only. A frame's scattered reads and atomics over tens of MiB then miss the TLB far less, and a
+// first frame takes far fewer page faults.
+constexpr VkDeviceSize FF_HUGE_PAGE = VkDeviceSize(2) << 20;
+}  // namespace
+
 Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlags extra_usage, Memory memory,
                               const char* what) {
     FF_CHECK(size > 0);
     Buffer b;
     b.ctx_ = &ctx;
     b.size = size;
+    const bool import = memory == Memory::gpu && ctx.host_import_alignment && size >= FF_HUGE_PAGE &&
+                        FF_HUGE_PAGE % ctx.host_import_alignment == 0;
+    VkExternalMemoryBufferCreateInfo ext{VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO};
+    ext.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
     VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    if (import) bci.pNext = &ext;
     bci.size = size;
     bci.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                 VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | extra_usage;
@@ -73,11 +91,33 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
     mai.pNext = &flags;
     mai.allocationSize = req.size;
     mai.memoryTypeIndex = type;
+    VkImportMemoryHostPointerInfoEXT host{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
+    if (import) {
+        const VkDeviceSize bytes = (req.size + FF_HUGE_PAGE - 1) / FF_HUGE_PAGE * FF_HUGE_PAGE;
+        void* p = std::aligned_alloc(FF_HUGE_PAGE, bytes);
+        VkMemoryHostPointerPropertiesEXT hp{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
+        uint32_t host_type = UINT32_MAX;
+        if (p && ctx.get_host_pointer_properties(ctx.device, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT, p,
+                                                 &hp) == VK_SUCCESS)
+            host_type = ctx.find_memory_type(req.memoryTypeBits & hp.memoryTypeBits, required, preferred);
+        if (host_type != UINT32_MAX) {
+            madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without transparent huge pages it is plain memory
+            b.host_memory_ = p;
+            host.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+            host.pHostPointer = p;
+            host.pNext = &flags;
+            mai.pNext = &host;
+            mai.allocationSize = bytes;
+            mai.memoryTypeIndex = type = host_type;
+        } else {
+            std::free(p);  // (the buffer was made importable; plain memory binds to it as well)
+        }
+    }
     r = vkAllocateMemory(ctx.device, &mai, nullptr, &b.memory_);
     if (r != VK_SUCCESS)
         return fail(std::string("vulkan: out of memory allocating the ") + what + " buffer of " +
                     std::to_string(size >> 20) + " MiB (" + result_name(r) + ")");
-    b.memory_bytes_ = req.size;
+    b.memory_bytes_ = mai.allocationSize;
     ctx.note_device_memory(int64_t(req.size));
     FF_VK(vkBindBufferMemory(ctx.device, b.handle, b.memory_, 0));
     if (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)

@@ -36,6 +36,7 @@ private:
     Context* ctx_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
     VkDeviceSize memory_bytes_ = 0;  // as allocated (the requirement's size), for Context's live count
+    void* host_memory_ = nullptr;    // imported host memory (Context::host_import_alignment), freed after the memory
 };
 
 // Copies bytes into a buffer (directly when mapped, else through a staging buffer).
