@@ -118,7 +118,7 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
         return fail(std::string("vulkan: out of memory allocating the ") + what + " buffer of " +
                     std::to_string(size >> 20) + " MiB (" + result_name(r) + ")");
     b.memory_bytes_ = mai.allocationSize;
-    ctx.note_device_memory(int64_t(req.size));
+    ctx.note_device_memory(int64_t(mai.allocationSize));
     FF_VK(vkBindBufferMemory(ctx.device, b.handle, b.memory_, 0));
     if (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
         FF_VK(vkMapMemory(ctx.device, b.memory_, 0, VK_WHOLE_SIZE, 0, &b.mapped));

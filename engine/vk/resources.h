@@ -31,11 +31,13 @@ public:
     VkDeviceSize size = 0;
     void* mapped = nullptr;  // non-null when host visible
     VkDeviceAddress address = 0;
+    // Whether its memory is host memory of our own, in huge pages (Context::host_import_alignment).
+    bool imported() const { return host_memory_ != nullptr; }
 
 private:
     Context* ctx_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
-    VkDeviceSize memory_bytes_ = 0;  // as allocated (the requirement's size), for Context's live count
+    VkDeviceSize memory_bytes_ = 0;  // as allocated (imported: rounded to huge pages), for Context's live count
     void* host_memory_ = nullptr;    // imported host memory (Context::host_import_alignment), freed after the memory
 };
 

@@ -85,6 +85,38 @@ TEST_F(Soak, FramesHoldMemoryFlat) {
     }
 }
 
+// Buffers of 2 MiB or more on a CPU device live in host memory of our own, in huge pages, rounded up to whole
+// huge pages (vk::Buffer::create): they hold what the host and the device write, and dropping them returns the
+// context's count exactly (the count once took the requirement's size on allocation and the rounded size on
+// release).
+TEST_F(Soak, LargeBuffersKeepTheirDataAndReturnMemory) {
+    vk::Context& ctx = context();
+    const uint64_t device_before = ctx.device_memory_bytes();
+    const uint32_t allocations_before = ctx.device_allocations();
+    for (VkDeviceSize size : {VkDeviceSize(2 << 20) + 4096, VkDeviceSize(3 << 20) + 20, VkDeviceSize(64) << 20}) {
+        auto b = vk::Buffer::create(ctx, size, 0, vk::Memory::gpu, "soak test");
+        ASSERT_TRUE(b.has_value()) << b.error().message;
+        if (ctx.host_import_alignment) {
+            EXPECT_TRUE(b->imported()) << size << " bytes";
+        }
+        EXPECT_GE(ctx.device_memory_bytes() - device_before, size);
+        // The host writes the first half, the device fills the second; both read back.
+        const VkDeviceSize half = size / 8 * 4;
+        std::vector<uint32_t> pattern(half / 4);
+        for (size_t i = 0; i < pattern.size(); ++i) pattern[i] = uint32_t(i * 2654435761u);
+        ASSERT_TRUE(vk::upload(ctx, *b, pattern.data(), half).has_value());
+        ctx.run([&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, b->handle, half, (size - half) / 4 * 4, 0x5eed1234u); });
+        std::vector<uint32_t> back(size / 4);
+        vk::download(ctx, *b, back.data(), back.size() * 4);
+        for (size_t i = 0; i < back.size(); ++i) {
+            const uint32_t want = i < pattern.size() ? pattern[i] : 0x5eed1234u;
+            ASSERT_EQ(back[i], want) << "word " << i << " of " << size << " bytes";
+        }
+    }
+    EXPECT_EQ(ctx.device_memory_bytes(), device_before);
+    EXPECT_EQ(ctx.device_allocations(), allocations_before);
+}
+
 // Reload, as the viewer does it: parse, load, upload, create, render, drop; bad scenes in between (a JSON
 // error, a bad field, and a good scene with settings the renderer refuses only after the upload, so a
 // half-built renderer is dropped). After every cycle the device memory is back at its baseline exactly.
