@@ -21,6 +21,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         std::swap(memory_, o.memory_);
         std::swap(memory_bytes_, o.memory_bytes_);
         std::swap(host_memory_, o.host_memory_);
+        std::swap(host_bytes_, o.host_bytes_);
         std::swap(size, o.size);
         std::swap(mapped, o.mapped);
         std::swap(address, o.address);
@@ -37,8 +38,9 @@ void Buffer::reset() {
             ctx_->note_device_memory(-int64_t(memory_bytes_));
         }
     }
-    std::free(host_memory_);
+    if (host_memory_) munmap(host_memory_, host_bytes_);
     host_memory_ = nullptr;
+    host_bytes_ = 0;
     ctx_ = nullptr;
     handle = VK_NULL_HANDLE;
     memory_ = VK_NULL_HANDLE;
@@ -54,6 +56,22 @@ namespace {
 // with 4 KiB pages only. A frame's scattered reads and atomics over tens of MiB then miss the TLB far less, and a
 // first frame takes far fewer page faults.
 constexpr VkDeviceSize FF_HUGE_PAGE = VkDeviceSize(2) << 20;
+
+// `bytes` (a multiple of FF_HUGE_PAGE) of anonymous memory aligned to FF_HUGE_PAGE, marked for huge pages; nullptr
+// on failure. Mapped directly rather than from the heap, so that unmapping returns it to the system at once (a
+// heap may keep it: AddressSanitizer's quarantine held hundreds of MiB of freed buffers).
+void* map_huge(VkDeviceSize bytes) {
+    const size_t span = size_t(bytes + FF_HUGE_PAGE);
+    void* base = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (base == MAP_FAILED) return nullptr;
+    const uintptr_t b = reinterpret_cast<uintptr_t>(base);
+    const uintptr_t aligned = (b + FF_HUGE_PAGE - 1) / FF_HUGE_PAGE * FF_HUGE_PAGE;
+    if (aligned > b) munmap(base, aligned - b);                                  // the unaligned head
+    if (b + span > aligned + bytes) munmap(reinterpret_cast<void*>(aligned + bytes), b + span - aligned - bytes);
+    void* p = reinterpret_cast<void*>(aligned);
+    madvise(p, size_t(bytes), MADV_HUGEPAGE);  // a hint: without transparent huge pages it is plain memory
+    return p;
+}
 }  // namespace
 
 Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlags extra_usage, Memory memory,
@@ -94,23 +112,23 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
     VkImportMemoryHostPointerInfoEXT host{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
     if (import) {
         const VkDeviceSize bytes = (req.size + FF_HUGE_PAGE - 1) / FF_HUGE_PAGE * FF_HUGE_PAGE;
-        void* p = std::aligned_alloc(FF_HUGE_PAGE, bytes);
+        void* p = map_huge(bytes);
         VkMemoryHostPointerPropertiesEXT hp{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
         uint32_t host_type = UINT32_MAX;
         if (p && ctx.get_host_pointer_properties(ctx.device, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT, p,
                                                  &hp) == VK_SUCCESS)
             host_type = ctx.find_memory_type(req.memoryTypeBits & hp.memoryTypeBits, required, preferred);
         if (host_type != UINT32_MAX) {
-            madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without transparent huge pages it is plain memory
             b.host_memory_ = p;
+            b.host_bytes_ = bytes;
             host.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
             host.pHostPointer = p;
             host.pNext = &flags;
             mai.pNext = &host;
             mai.allocationSize = bytes;
             mai.memoryTypeIndex = type = host_type;
-        } else {
-            std::free(p);  // (the buffer was made importable; plain memory binds to it as well)
+        } else if (p) {
+            munmap(p, size_t(bytes));  // (the buffer was made importable; plain memory binds to it as well)
         }
     }
     r = vkAllocateMemory(ctx.device, &mai, nullptr, &b.memory_);

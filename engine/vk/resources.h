@@ -38,7 +38,8 @@ private:
     Context* ctx_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
     VkDeviceSize memory_bytes_ = 0;  // as allocated (imported: rounded to huge pages), for Context's live count
-    void* host_memory_ = nullptr;    // imported host memory (Context::host_import_alignment), freed after the memory
+    void* host_memory_ = nullptr;    // imported host memory (Context::host_import_alignment), unmapped after the memory
+    VkDeviceSize host_bytes_ = 0;
 };
 
 // Copies bytes into a buffer (directly when mapped, else through a staging buffer).
