@@ -55,6 +55,7 @@ void main() {
         uint tag = FF_LIT_TAG(pc.generation, first ? ia - ip : ib - ia, first ? ib - ia : in_ - ib);
         bool kept = pc.generation != 0u && lit[i] == tag;
         vec4 col = colors[i];
+        HairPoint h = HairPoint(first ? q : a, p, first ? b : r, t, points[i].w, col.a, seg.v.y & FF_SEG_STRAND_MASK);
         vec3 e = normalize(frame.camera.eye.xyz - p), kd = col.rgb;
         vec3 c = m.ambient.rgb;
         if (kept) {
@@ -65,7 +66,7 @@ void main() {
         } else {
             for (uint li = 0u; li < frame.counts.x; ++li) {
                 GpuLight L = frame.lights[li];
-                float s = hair_lit_fraction(L, li, p, t);
+                float s = hair_lit_fraction(L, li, h, pc.thin_px);
                 if (pc.generation != 0u) lit[pc.point_count * (1u + li) + i] = floatBitsToUint(s);
                 if (s > 0.0) c += s * L.radiance.rgb * hair_reflectance(L, p, t, e, kd, m);
             }

@@ -77,10 +77,6 @@ void flush(GpuLight L, uint res, Run r) {
     }
 }
 
-// A strand wider than this (texels) is swept (sweep_band): a thinner one's centre-line walk keeps its area
-// exactly, but one of 0.7 texels or more can put more than a texel's area into one texel along a diagonal, where
-// coverage is capped.
-const float FF_DOM_SWEEP_WIDTH = 0.7;
 
 // Wide strands in the deep-opacity walks: the segment's band, w texels wide across its centre line ta -> tb,
 // swept column by column along its major axis, each texel receiving its exact share of the band's area in one

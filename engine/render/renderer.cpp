@@ -140,6 +140,10 @@ std::vector<uint32_t> Renderer::drawn_strands() const {
 
 const DrawList* Renderer::camera_list() const { return lod_ ? &lod_->list() : &gpu_->full; }
 
+float Renderer::light_thin_px() const {
+    return lod_ && settings_.hair_shadow_mode == HairShadowMode::dom ? settings_.lod_px : 0.0f;
+}
+
 uint32_t Renderer::hair_method() const {
     switch (settings_.method) {
         case Method::unsorted: return FF_HAIR_UNSORTED;
@@ -205,8 +209,7 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
         // The light views draw every strand; with level of detail the deep opacity maps thin them
         // stochastically (coverage is what counts there) in their walk. The binary buffer marks a whole
         // texel for any strand, so thinning would change it.
-        const bool dom = settings_.hair_shadow_mode == HairShadowMode::dom;
-        const float thin_px = lod_ && dom ? settings_.lod_px : 0.0f;
+        const float thin_px = light_thin_px();
         const uint32_t mode = settings_.hair ? hair_shadows_code(settings_) : FF_HAIR_SHADOWS_NONE;
         steps.push_back({"shadow.hair", [this, mode, thin_px](VkCommandBuffer cmd) {
                              shadow_.record_hair_depth(cmd, frame_, *gpu_, mode, thin_px);
@@ -226,7 +229,7 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
             steps.push_back({"lod", [this](VkCommandBuffer cmd) { lod_->record(cmd, frame_, *gpu_, settings_.lod_px); }});
         steps.push_back({"strands.shade", [this](VkCommandBuffer cmd) {
                              strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_.composite,
-                                                     shadow_.opacity);
+                                                     shadow_.opacity, light_thin_px());
                          }});
     }
     // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit.

@@ -71,6 +71,9 @@ public:
 private:
     Renderer() = default;
     uint32_t hair_method() const;  // FF_HAIR_* for the strand and resolve passes
+    // The light views' thinning width, texels: --lod-px where level of detail and deep opacity maps are on, else 0
+    // (the binary buffer marks a whole texel for any strand, so thinning would change it).
+    float light_thin_px() const;
 
     // The frame as steps (renderer.cpp): each records one pass into a command buffer.
     struct Step {

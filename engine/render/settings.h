@@ -53,7 +53,8 @@ struct RenderSettings {
     float mesh_normal_offset = 1.5f;
     float mesh_depth_bias = 1.0f;
     float hair_depth_bias = 3.0f;
-    float dom_depth_bias = 2.0f;     // the same for strands in the deep opacity maps, their texels (chosen on the bench)
+    float dom_depth_bias = 0.25f;    // the same for strands in the deep opacity maps, their texels (chosen on the bench, which
+                                     // also leave out the point's own strand: README "Hair shadows")
     bool hair_shadows = true;        // hair casts shadows (on meshes and on hair)
     HairShadowMode hair_shadow_mode = HairShadowMode::dom;  // binary: the seed method (README "Hair shadows")
     uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)

@@ -71,7 +71,8 @@ void StrandPass::shadows_changed() {
 }
 
 void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
-                                const DrawList& list, const vk::Buffer& shadow, const vk::Buffer& opacity) {
+                                const DrawList& list, const vk::Buffer& shadow, const vk::Buffer& opacity,
+                                float thin_px) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
     // A strand has one tip segment in any draw list: the queue holds every tip.
@@ -93,10 +94,11 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
                       at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity),
                       at(FF_B_SHADE_TIPS, &tips), at(FF_B_SHADE_LIT, &lit)});
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity, scene.point_count,
-                                       generation});
+                                       generation, thin_px});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.segment_count), 1, 1);
     vk::barrier(cmd);  // the tips' run reads the queue
-    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity, scene.point_count, generation});
+    shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity, scene.point_count, generation,
+                                       thin_px});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.strand_count), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
 }

@@ -29,8 +29,9 @@ public:
     void shadows_changed();
     // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
     // shadow, opacity: the composite shadow buffers and deep opacity maps (ShadowPass's).
+    // thin_px: the deep opacity walks' thinning (ShadowPass::record_hair_depth), which a point's own strand follows.
     void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
-                        const vk::Buffer& shadow, const vk::Buffer& opacity);
+                        const vk::Buffer& shadow, const vk::Buffer& opacity, float thin_px);
     // After a frame: the points whose lit fractions its shading looked up rather than kept (FrameStats::points_relit).
     uint32_t relit_points(vk::Context& ctx) const;
 

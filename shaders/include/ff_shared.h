@@ -319,6 +319,7 @@ FF_PUSH(GpuShadePush) {
     uint tip_capacity;   // slots of the tip queue (at least the scene's strands: a strand has one tip)
     uint point_count;    // the scene's points: the lit buffer's stride
     uint generation;     // the shadow buffers' generation, 1..FF_LIT_GENERATIONS - 1; 0: no lit buffer
+    float thin_px;       // the deep opacity walks' thinning width, texels (GpuShadowHairPush), 0: none
 };
 
 // lod.comp
@@ -485,7 +486,7 @@ static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
 // The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
 // SPIR-V by ff_check_shaders).
-static_assert(sizeof(GpuShadePush) == 20 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuShadePush) == 24 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
 static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
 static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
 static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);

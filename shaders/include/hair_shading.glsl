@@ -5,11 +5,51 @@
 
 #include "shadow.glsl"
 #include "kajiya_kay.glsl"
+#include "thinning.glsl"
 
-// S_i: the lit fraction of light L (index li) at world point p on a strand of unit tangent t; 0 outside a
-// spot's cone. It depends on the light, the shadow buffers and the strand, not on the camera, so
-// hair_shade.comp keeps it between frames while the shadow buffers are kept.
-float hair_lit_fraction(GpuLight L, uint li, vec3 p, vec3 t) {
+// A point on a strand: its neighbours q and r along the strand (either may equal p), unit tangent, width,
+// opacity and strand.
+struct HairPoint {
+    vec3 q, p, r, t;
+    float w, opacity;
+    uint strand;
+};
+
+// The point's own strand as the deep opacity walk (shaders/shadow_hair.comp) deposited it around p in light L's
+// maps: its segments q -> p -> r in texel coordinates, its width in texels (a spot light's silhouette widening
+// included) and opacity, after the walk's thinning (thin_px > 0: the same per-strand key; the walk decides by
+// the root's width, this by the point's, which differ only for tapered strands near the threshold). A thinned
+// strand deposited nothing (w = 0).
+DomSelf dom_self(GpuLight L, HairPoint h, float thin_px) {
+    vec3 q = h.q, p = h.p, r = h.r;
+    float w = h.w, opacity = h.opacity;
+    uint strand = h.strand;
+    DomSelf o;
+    float res = float(L.shadow.w);
+    vec4 hp = hair_project(L, p);
+    o.p = (hp.xy * 0.5 + 0.5) * res;
+    o.a = (hair_project(L, q).xy * 0.5 + 0.5) * res;
+    o.b = (hair_project(L, r).xy * 0.5 + 0.5) * res;
+    o.w = w / hair_texel_size(L, max(hp.w, 1e-6));
+    o.opacity = opacity;
+    if (thin_px > 0.0) {
+        float f = thinning_fraction(o.w, thin_px);
+        o.w = thinning_key(strand) < f ? o.w / f : 0.0;
+    }
+    vec2 d = o.b - o.a;
+    if (uint(L.origin.w) == FF_LIGHT_SPOT && dot(d, d) > 0.0) {
+        float slope = dot(normalize(vec2(-d.y, d.x)), light_project(L, p).xy) / L.axis_x.w;
+        o.w *= sqrt(1.0 + slope * slope);
+    }
+    return o;
+}
+
+// S_i: the lit fraction of light L (index li) at the strand point h; 0 outside a spot's cone. It depends on
+// the light, the shadow buffers and the strand, not on the camera, so hair_shade.comp keeps it between frames
+// while the shadow buffers are kept. The deep opacity maps leave out the point's own strand (dom_self; thin_px:
+// their walks' thinning).
+float hair_lit_fraction(GpuLight L, uint li, HairPoint h, float thin_px) {
+    vec3 p = h.p, t = h.t;
     bool inside;
     light_vector(L, p, inside);
     if (!inside) return 0.0;
@@ -23,12 +63,13 @@ float hair_lit_fraction(GpuLight L, uint li, vec3 p, vec3 t) {
     float bias = (frame.bias.z + slope * reach) * light_texel_size(L, z) / (L.depth.y - L.depth.x);
     float s = 1.0;
     if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM) {
-        // The deep opacity maps' own constant bias (their texels are finer) and their kernel's
-        // reach. Looked up first: inside dense hair the light is gone (below FF_DOM_DARK) and
-        // the meshes' lookup is skipped.
+        // The deep opacity maps' own constant bias (their texels are finer; small, as the lookup takes the
+        // point's own strand out) and their kernel's reach, for the depth a tilted strand's own deposit spans.
+        // Looked up first: inside dense hair the light is gone (below FF_DOM_DARK) and the meshes' lookup is
+        // skipped.
         uint kernel = frame.shadow_mode.z;
         float hair_bias = (frame.bias.w + slope * (0.5 * float(kernel) + 1.0)) * hair_texel_size(L, z) / (L.depth.y - L.depth.x);
-        s = dom_transmittance(L, li, p, hair_bias, kernel);
+        s = dom_transmittance(L, li, p, hair_bias, kernel, dom_self(L, h, thin_px));
         if (s < FF_DOM_DARK) return 0.0;
     }
     return s * shadow_pcf(L, p, bias, frame.counts.z);

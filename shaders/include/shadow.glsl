@@ -54,6 +54,11 @@ float fast_exp_neg(float y) {
     return uintBitsToFloat(uint(int(e) + 127) << 23) * p;
 }
 
+// A strand wider than this (texels) is swept by the deep opacity walk (shadow_hair.comp sweep_band): a thinner
+// one's centre-line walk keeps its area exactly, but one of 0.7 texels or more can put more than a texel's area
+// into one texel along a diagonal, where coverage is capped.
+const float FF_DOM_SWEEP_WIDTH = 0.7;
+
 // The layer holding depth x (units of s, x >= 0), its start and thickness (units of s); `layers`
 // when x lies beyond the last layer.
 uint dom_layer(float x, float g, uint layers, out float start, out float thick) {
@@ -135,14 +140,64 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
 }
 
 #ifdef FF_DOM_LOOKUP
+// A strand point's own strand near it, in the hair maps' texel coordinates: the ends of the point's two
+// segments (a, b; the point p between them), its width in texels and its opacity. w = 0: not a strand point.
+struct DomSelf {
+    vec2 a, p, b;
+    float w, opacity;
+};
+
+// Length of the segment a -> b inside the texel [lo, lo + 1]^2 (slabs).
+float texel_line_length(vec2 a, vec2 b, vec2 lo) {
+    vec2 d = b - a;
+    float len = length(d);
+    if (!(len > 0.0)) return 0.0;
+    vec2 inv = vec2(d.x != 0.0 ? 1.0 / d.x : 1e30, d.y != 0.0 ? 1.0 / d.y : 1e30);
+    vec2 t0 = (lo - a) * inv, t1 = (lo + 1.0 - a) * inv;
+    float s0 = max(max(min(t0.x, t1.x), min(t0.y, t1.y)), 0.0);
+    float s1 = min(min(max(t0.x, t1.x), max(t0.y, t1.y)), 1.0);
+    return max(s1 - s0, 0.0) * len;
+}
+
+// The fraction of the texel [lo, lo + 1]^2 where dot(n, x) <= c, n a unit vector: dot(n, x) over the texel is
+// the sum of two uniform variables of widths |n.x| and |n.y|, whose distribution is a trapezoid.
+float texel_below(vec2 n, float c, vec2 lo) {
+    float a = max(abs(n.x), abs(n.y)), b = min(abs(n.x), abs(n.y));
+    float t = c - (dot(n, lo) + min(n.x, 0.0) + min(n.y, 0.0));  // from the texel's lowest corner
+    if (t <= 0.0) return 0.0;
+    if (t >= a + b) return 1.0;
+    if (b < 1e-6) return t / a;
+    if (t < b) return t * t / (2.0 * a * b);
+    if (t <= a) return (t - 0.5 * b) / a;
+    float u = a + b - t;
+    return 1.0 - u * u / (2.0 * a * b);
+}
+
+// The optical depth the walk (shaders/shadow_hair.comp) deposits into texel `lo` for the point's own strand:
+// -ln(1 - c), c its opacity times its width times its centre line's length in the texel, or for a strand wider
+// than FF_DOM_SWEEP_WIDTH texels (the walk's sweep) the texel's area inside its band (along a -> b, through p).
+float dom_self_sigma(DomSelf o, vec2 lo) {
+    float area;
+    if (o.w <= FF_DOM_SWEEP_WIDTH) {
+        area = o.w * (texel_line_length(o.a, o.p, lo) + texel_line_length(o.p, o.b, lo));
+    } else {
+        vec2 d = o.b - o.a;
+        vec2 n = dot(d, d) > 0.0 ? normalize(vec2(-d.y, d.x)) : vec2(1.0, 0.0);
+        float c = dot(n, o.p);
+        area = texel_below(n, c + 0.5 * o.w, lo) - texel_below(n, c - 0.5 * o.w, lo);
+    }
+    return fast_neg_log(1.0 - min(min(area, 1.0) * o.opacity, 0.999));
+}
+
 // Deep opacity maps: the transmittance of the hair between light L (index li) and world point p,
 // filtered over a k x k kernel with the same weights as the depth test (k = 1: bilinear), in the
 // hair maps' window. `bias` is in normalized depth. The includer defines uint dom_word(uint index)
 // reading the deep-opacity buffer, whose texels are records of FF_DOM_RECORD(layers) words (ff_shared.h):
 // the nearest hair depth d0 (float bits), then the layers' running sums of optical depth (the last
 // layer also holds everything beyond it). A point at depth d sees the layers before its own and the
-// part of its own layer in front of it (linear within a layer).
-float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
+// part of its own layer in front of it (linear within a layer). A strand point (self.w > 0) leaves out its own
+// strand's deposit (dom_self_sigma).
+float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k, DomSelf self) {
     PcfFootprint fp;
     uint res = L.shadow.w;
     if (!pcf_footprint(hair_project(L, p), res, bias, k, fp)) return 1.0;
@@ -169,6 +224,16 @@ float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k) {
                 } else {
                     float before = l > 0u ? float(dom_word(rec + l)) : 0.0;
                     sigma = before + clamp((x - start) / thick, 0.0, 1.0) * (float(dom_word(rec + 1u + l)) - before);
+                }
+                // The point's own strand is in the maps too, deposited at the point's own (unbiased) depth into its
+                // layer (the walk puts deposits beyond the last layer into the last): the share of it that the
+                // lookup reads (all of it from a later layer or beyond the last, the interpolated share in the
+                // same layer, none from an earlier one) is taken back out.
+                if (self.w > 0.0 && d + bias > d0) {
+                    float s0, t0;
+                    uint own = min(dom_layer((d + bias - d0) / spacing, growth, layers, s0, t0), layers - 1u);
+                    float share = l > own ? 1.0 : l == own ? clamp((x - start) / thick, 0.0, 1.0) : 0.0;
+                    if (share > 0.0) sigma = max(sigma - share * dom_self_sigma(self, vec2(tx, ty)) * FF_DOM_SCALE, 0.0);
                 }
                 t = fast_exp_neg(sigma / FF_DOM_SCALE);
             }

@@ -323,6 +323,50 @@ TEST_F(DomLayers, TransmittanceIsProductAndMonotonic) {
     }
 }
 
+// A strand behind hair is shadowed by that hair, not by itself: an opaque strand 16 world units behind a sheet of
+// opacity 0.5 along the light receives half the light, whether it is 0.6 deep-opacity texels wide (the thin walk)
+// or 6 (the swept band). Its own deposit lies in the maps at its own depth, in a deeper layer than the sheet's;
+// read back in, it left 0.2 of the light at 0.6 texels and none at 6. The sheet itself is unshadowed.
+class DomOwnStrand : public GpuTest, public ::testing::WithParamInterface<uint32_t> {};
+
+TEST_P(DomOwnStrand, LeftOutOfItsLitFraction) {
+    const uint32_t W = 96, H = 64, res = GetParam();
+    DomScene d(W, H);
+    HairMaterial lit_mat;
+    lit_mat.ambient = glm::vec3(0.0f);
+    lit_mat.specular = glm::vec3(0.0f);
+    d.b.g.materials.push_back(lit_mat);
+    const uint32_t m = uint32_t(d.b.g.materials.size() - 1);
+    const float zs = -20.0f, h = 20.0f;
+    // The back strand is moved 0.4 across the light from straight behind the sheet's axis, so that neither lies on
+    // the boundary of a row of texels (the maps' window centres the hair), where the walk's choice of row is not
+    // the lookup's to the bit.
+    const glm::vec3 a(-60, h, zs), b(60, h, zs);
+    const glm::vec3 behind = light_dir * 16.0f + glm::normalize(glm::vec3(0, 1, 1)) * 0.4f;
+    d.b.strand(line(a, b, 12), 12.0f, glm::vec3(0.8f), 0.5f, m);                    // the sheet, 12 wide
+    d.b.strand(line(a + behind, b + behind, 12), 1.5f, glm::vec3(0.8f), 0.0f, m);  // opaque, 1.5 wide
+    const float w_texels = 1.5f / d.hair_texel(dom_settings(res));
+    RenderSettings none = dom_settings(res);
+    none.hair_shadows = false;
+    FrameImage ref = render(d.scene, d.b.g, none);
+    FrameImage img = render(d.scene, d.b.g, dom_settings(res));
+    ASSERT_FALSE(img.rgba.empty());
+    // Image rows (one world unit per pixel, z down the image): the sheet's centre and a row the back strand
+    // covers whole (its band spans rows 22.8-24.3).
+    const int sheet_row = int(zs + float(H) / 2.0f), back_row = int(zs + behind.z + float(H) / 2.0f);
+    double sheet = 0.0, back = 0.0;
+    int n = 0;
+    for (int x = 20; x < int(W) - 20; ++x, ++n) {
+        sheet += img.rgba[sheet_row * W + x].g / ref.rgba[sheet_row * W + x].g;
+        back += img.rgba[back_row * W + x].g / ref.rgba[back_row * W + x].g;
+    }
+    EXPECT_NEAR(sheet / n, 1.0, 1e-3) << "the front sheet is unshadowed";
+    EXPECT_NEAR(back / n, 0.5, 0.02) << "a strand " << w_texels << " texels wide behind a sheet of opacity 0.5";
+    if (HasFailure()) std::printf("images in %s\n", dump_images("DomOwnStrand", img, &ref).c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, DomOwnStrand, ::testing::Values(48u, 512u));
+
 // The front strand of a stack is unshadowed by hair: its pixels equal those rendered without hair
 // shadows. And an opaque mesh between the light and everything lets no light through, whatever the
 // hair does.
