@@ -69,7 +69,7 @@ vec3 shade_surface(vec3 p, vec3 n, vec3 albedo) {
         float bias = frame.bias.y * texel / (L.depth.y - L.depth.x);
         float s = shadow_pcf(L, q, bias, frame.counts.z);
         if (frame.shadow_mode.x == FF_HAIR_SHADOWS_DOM && s > 0.0)
-            s *= dom_transmittance(L, i, q, bias * L.hair_map.w, frame.shadow_mode.z, DomSelf(vec2(0.0), vec2(0.0), vec2(0.0), 0.0, 0.0));
+            s *= dom_transmittance(L, i, q, bias * L.hair_map.w, frame.shadow_mode.z, dom_self_setup(vec2(0.0), vec2(0.0), vec2(0.0), 0.0, 0.0));
         c += s * L.radiance.rgb * albedo * ndl;
     }
     return c;

@@ -21,27 +21,22 @@ struct HairPoint {
 // the root's width, this by the point's, which differ only for tapered strands near the threshold). A thinned
 // strand deposited nothing (w = 0).
 DomSelf dom_self(GpuLight L, HairPoint h, float thin_px) {
-    vec3 q = h.q, p = h.p, r = h.r;
-    float w = h.w, opacity = h.opacity;
-    uint strand = h.strand;
-    DomSelf o;
     float res = float(L.shadow.w);
-    vec4 hp = hair_project(L, p);
-    o.p = (hp.xy * 0.5 + 0.5) * res;
-    o.a = (hair_project(L, q).xy * 0.5 + 0.5) * res;
-    o.b = (hair_project(L, r).xy * 0.5 + 0.5) * res;
-    o.w = w / hair_texel_size(L, max(hp.w, 1e-6));
-    o.opacity = opacity;
+    vec4 hp = hair_project(L, h.p);
+    vec2 p = (hp.xy * 0.5 + 0.5) * res;
+    vec2 q = (hair_project(L, h.q).xy * 0.5 + 0.5) * res;
+    vec2 r = (hair_project(L, h.r).xy * 0.5 + 0.5) * res;
+    float w = h.w / hair_texel_size(L, max(hp.w, 1e-6));
     if (thin_px > 0.0) {
-        float f = thinning_fraction(o.w, thin_px);
-        o.w = thinning_key(strand) < f ? o.w / f : 0.0;
+        float f = thinning_fraction(w, thin_px);
+        w = thinning_key(h.strand) < f ? w / f : 0.0;
     }
-    vec2 d = o.b - o.a;
+    vec2 d = r - q;
     if (uint(L.origin.w) == FF_LIGHT_SPOT && dot(d, d) > 0.0) {
-        float slope = dot(normalize(vec2(-d.y, d.x)), light_project(L, p).xy) / L.axis_x.w;
-        o.w *= sqrt(1.0 + slope * slope);
+        float slope = dot(normalize(vec2(-d.y, d.x)), light_project(L, h.p).xy) / L.axis_x.w;
+        w *= sqrt(1.0 + slope * slope);
     }
-    return o;
+    return dom_self_setup(q, p, r, w, h.opacity);
 }
 
 // S_i: the lit fraction of light L (index li) at the strand point h; 0 outside a spot's cone. It depends on

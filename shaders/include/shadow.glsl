@@ -140,19 +140,38 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
 }
 
 #ifdef FF_DOM_LOOKUP
-// A strand point's own strand near it, in the hair maps' texel coordinates: the ends of the point's two
-// segments (a, b; the point p between them), its width in texels and its opacity. w = 0: not a strand point.
+// A strand point's own strand near it, in the hair maps' texel coordinates, set up once per point and light
+// (dom_self_setup) so that each tap costs a few multiply-adds: the point's two segments q -> p -> r (each its
+// start, the reciprocals of its extent and its length), the unit normal n across the strand and dot(n, p), its
+// width w in texels and its opacity. w = 0: not a strand point.
 struct DomSelf {
-    vec2 a, p, b;
-    float w, opacity;
+    vec2 q, p, inv_qp, inv_pr;
+    float len_qp, len_pr;
+    vec2 n;
+    float c, w, opacity;
 };
 
-// Length of the segment a -> b inside the texel [lo, lo + 1]^2 (slabs).
-float texel_line_length(vec2 a, vec2 b, vec2 lo) {
-    vec2 d = b - a;
-    float len = length(d);
+vec2 dom_self_inverse(vec2 d) { return vec2(d.x != 0.0 ? 1.0 / d.x : 1e30, d.y != 0.0 ? 1.0 / d.y : 1e30); }
+
+DomSelf dom_self_setup(vec2 q, vec2 p, vec2 r, float w, float opacity) {
+    DomSelf o;
+    o.q = q;
+    o.p = p;
+    o.inv_qp = dom_self_inverse(p - q);
+    o.inv_pr = dom_self_inverse(r - p);
+    o.len_qp = length(p - q);
+    o.len_pr = length(r - p);
+    vec2 d = r - q;
+    o.n = dot(d, d) > 0.0 ? normalize(vec2(-d.y, d.x)) : vec2(1.0, 0.0);
+    o.c = dot(o.n, p);
+    o.w = w;
+    o.opacity = opacity;
+    return o;
+}
+
+// Length of the segment from a (extent reciprocals inv, length len) inside the texel [lo, lo + 1]^2 (slabs).
+float texel_line_length(vec2 a, vec2 inv, float len, vec2 lo) {
     if (!(len > 0.0)) return 0.0;
-    vec2 inv = vec2(d.x != 0.0 ? 1.0 / d.x : 1e30, d.y != 0.0 ? 1.0 / d.y : 1e30);
     vec2 t0 = (lo - a) * inv, t1 = (lo + 1.0 - a) * inv;
     float s0 = max(max(min(t0.x, t1.x), min(t0.y, t1.y)), 0.0);
     float s1 = min(min(max(t0.x, t1.x), max(t0.y, t1.y)), 1.0);
@@ -175,17 +194,13 @@ float texel_below(vec2 n, float c, vec2 lo) {
 
 // The optical depth the walk (shaders/shadow_hair.comp) deposits into texel `lo` for the point's own strand:
 // -ln(1 - c), c its opacity times its width times its centre line's length in the texel, or for a strand wider
-// than FF_DOM_SWEEP_WIDTH texels (the walk's sweep) the texel's area inside its band (along a -> b, through p).
+// than FF_DOM_SWEEP_WIDTH texels (the walk's sweep) the texel's area inside its band (across n, through p).
 float dom_self_sigma(DomSelf o, vec2 lo) {
     float area;
-    if (o.w <= FF_DOM_SWEEP_WIDTH) {
-        area = o.w * (texel_line_length(o.a, o.p, lo) + texel_line_length(o.p, o.b, lo));
-    } else {
-        vec2 d = o.b - o.a;
-        vec2 n = dot(d, d) > 0.0 ? normalize(vec2(-d.y, d.x)) : vec2(1.0, 0.0);
-        float c = dot(n, o.p);
-        area = texel_below(n, c + 0.5 * o.w, lo) - texel_below(n, c - 0.5 * o.w, lo);
-    }
+    if (o.w <= FF_DOM_SWEEP_WIDTH)
+        area = o.w * (texel_line_length(o.q, o.inv_qp, o.len_qp, lo) + texel_line_length(o.p, o.inv_pr, o.len_pr, lo));
+    else
+        area = texel_below(o.n, o.c + 0.5 * o.w, lo) - texel_below(o.n, o.c - 0.5 * o.w, lo);
     return fast_neg_log(1.0 - min(min(area, 1.0) * o.opacity, 0.999));
 }
 
