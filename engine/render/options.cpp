@@ -196,7 +196,7 @@ std::vector<SettingOption> make_table() {
                      set});
     }
     t.push_back(uint_option("--dom-layers", "N", &RenderSettings::dom_layers, 1, FF_DOM_MAX_LAYERS,
-                            "deep opacity layers (default 4)"));
+                            "deep opacity layers (default 6)"));
     {
         SettingOption o = uint_option("--dom-res", "N", &RenderSettings::dom_res, 16, 16384,
                                       "deep opacity maps' resolution per light (default 1024, halved while\n"

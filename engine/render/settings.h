@@ -57,7 +57,7 @@ struct RenderSettings {
                                      // also leave out the point's own strand: README "Hair shadows")
     bool hair_shadows = true;        // hair casts shadows (on meshes and on hair)
     HairShadowMode hair_shadow_mode = HairShadowMode::dom;  // binary: the seed method (README "Hair shadows")
-    uint32_t dom_layers = 4;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS)
+    uint32_t dom_layers = 6;         // deep opacity map layers (1..FF_DOM_MAX_LAYERS; chosen on the bench)
     uint32_t dom_res = 1024;         // deep opacity maps' resolution (their window zooms onto the hair)
     bool dom_res_auto = true;        // dom_res is the default: halved where the lights' maps would not fit the
                                      // device (fit_to_device); --dom-res sets it exactly
