@@ -65,15 +65,17 @@ void Viewer::script_step() {
             return;
         case Phase::interrupt: {
             const RenderWorker::Activity act = worker_->activity();
-            // During the first pass of the full frame of the view at rest, so that a pass boundary is still
-            // ahead. A first pass too quick to catch ends first; then the view is turned again, 20 times at most.
+            // During one of the first three passes of the full frame of the view at rest, so that pass boundaries
+            // are still ahead (the surface, shading and strand passes follow). The first pass alone, a few
+            // milliseconds where the shadow buffers are small, was missed by the window's polling 20 times running
+            // on a fast machine. Passes too quick to catch end first; then the view is turned again, 20 times at most.
             if (settled() && ++interrupt_tries_ < 20) {
                 camera_.orbit(1.0f, 0.0f);
                 touch();
                 return;
             }
             if (!(act.busy && act.quality == Quality::full && requested_ && requested_->first == version_ &&
-                  act.pass_index == 1) && interrupt_tries_ < 20)
+                  act.pass_index >= 1 && act.pass_index <= 3) && interrupt_tries_ < 20)
                 return;
             camera_.orbit(opt_.orbit_deg >= 0.0f ? 2.0f : -2.0f, 0.0f);
             touch();
