@@ -139,7 +139,6 @@ float shadow_pcf(GpuLight L, vec3 p, float bias, uint k) {
     return lit / float(k * k);
 }
 
-#ifdef FF_DOM_LOOKUP
 // A strand point's own strand near it, in the hair maps' texel coordinates, set up once per point and light
 // (dom_self_setup) so that each tap costs a few multiply-adds: the point's two segments q -> p -> r (each its
 // start, the reciprocals of its extent and its length), the unit normal n across the strand and dot(n, p), its
@@ -204,6 +203,7 @@ float dom_self_sigma(DomSelf o, vec2 lo) {
     return fast_neg_log(1.0 - min(min(area, 1.0) * o.opacity, 0.999));
 }
 
+#ifdef FF_DOM_LOOKUP
 // Deep opacity maps: the transmittance of the hair between light L (index li) and world point p,
 // filtered over a k x k kernel with the same weights as the depth test (k = 1: bilinear), in the
 // hair maps' window. `bias` is in normalized depth. The includer defines uint dom_word(uint index)

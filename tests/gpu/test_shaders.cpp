@@ -710,6 +710,92 @@ TEST_F(ShaderShadow, FastLogAndExp) {
     EXPECT_EQ(bad.count(), 0u) << bad.report();
 }
 
+// The deep opacity lookup's own-strand geometry (shadow.glsl, dom_self_sigma) against exact clipping in double
+// precision: texel_below, the area of a texel on one side of a line, against the half-plane's polygon clipped to
+// the texel (shoelace), within 1e-5, for random directions (and the axis-aligned and diagonal ones, where the
+// trapezoid's pieces degenerate) and offsets across the whole texel and beyond; texel_line_length, a segment's
+// length inside the texel, against Liang-Barsky clipping within 1e-5 of the segment's length (segments through,
+// into, out of, beside and along the edges of the texel, and of zero length). Texels are half open, [lo, lo + 1),
+// as the walk's floor() makes them: a line along a texel's upper edge lies in the texel above.
+double half_plane_area(double nx, double ny, double c, double lx, double ly) {
+    std::vector<std::array<double, 2>> poly = {{lx, ly}, {lx + 1, ly}, {lx + 1, ly + 1}, {lx, ly + 1}}, out;
+    auto f = [&](const std::array<double, 2>& p) { return nx * p[0] + ny * p[1] - c; };
+    for (size_t i = 0; i < poly.size(); ++i) {
+        const auto &p = poly[i], &q = poly[(i + 1) % poly.size()];
+        const double fp = f(p), fq = f(q);
+        if (fp <= 0) out.push_back(p);
+        if ((fp < 0) != (fq < 0) && fp != fq) {
+            const double t = fp / (fp - fq);
+            out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+        }
+    }
+    double area = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+        const auto &p = out[i], &q = out[(i + 1) % out.size()];
+        area += p[0] * q[1] - q[0] * p[1];
+    }
+    return std::abs(area) / 2;
+}
+
+double clipped_length(double ax, double ay, double bx, double by) {
+    double t0 = 0, t1 = 1;
+    const double d[2] = {bx - ax, by - ay}, a[2] = {ax, ay};
+    for (int k = 0; k < 2; ++k) {
+        if (d[k] == 0) {
+            if (a[k] < 0 || a[k] >= 1) return 0;  // a line along an edge belongs to the texel above it, as in the walk
+            continue;
+        }
+        double s0 = (0 - a[k]) / d[k], s1 = (1 - a[k]) / d[k];
+        if (s0 > s1) std::swap(s0, s1);
+        t0 = std::max(t0, s0);
+        t1 = std::min(t1, s1);
+    }
+    return std::max(t1 - t0, 0.0) * std::hypot(d[0], d[1]);
+}
+
+TEST_F(ShaderShadow, OwnStrandTexelGeometry) {
+    Rng rng(11);
+    std::vector<glm::vec4> below, lines;
+    const float pi = 3.14159265f;
+    for (int i = 0; i < 4000; ++i) {
+        const float angle = i < 400 ? float(i % 8) * 0.25f * pi : rng.uniform(0.0f, 2.0f * pi);
+        const glm::vec2 lo(std::floor(rng.uniform(-5.0f, 5.0f)), std::floor(rng.uniform(-5.0f, 5.0f)));
+        const glm::vec2 n(std::cos(angle), std::sin(angle));
+        const float centre = glm::dot(n, lo + 0.5f);
+        below.push_back({angle, centre + rng.uniform(-1.0f, 1.0f), lo.x, lo.y});
+    }
+    for (int i = 0; i < 4000; ++i) {
+        glm::vec2 a(rng.uniform(-1.5f, 2.5f), rng.uniform(-1.5f, 2.5f)), b(rng.uniform(-1.5f, 2.5f), rng.uniform(-1.5f, 2.5f));
+        if (i % 10 == 0) b.y = a.y;                    // horizontal
+        if (i % 10 == 1) b.x = a.x;                    // vertical
+        if (i % 10 == 2) a.y = b.y = float(i % 3) * 0.5f;  // along an edge or through the middle
+        if (i % 10 == 3) b = a;                        // zero length
+        lines.push_back({a.x, a.y, b.x, b.y});
+    }
+    vk::Buffer lights = gpu_output<gpu::GpuLight>(1), map = gpu_output<float>(1);
+    vk::Buffer in_b = gpu_array(below), out_b = gpu_output<glm::vec4>(below.size());
+    vk::Buffer in_l = gpu_array(lines), out_l = gpu_output<glm::vec4>(lines.size());
+    ASSERT_TRUE(run_shader("test_shadow.comp", {uint32_t(below.size()), 4}, lights, map, in_b, out_b));
+    ASSERT_TRUE(run_shader("test_shadow.comp", {uint32_t(lines.size()), 5}, lights, map, in_l, out_l));
+    const std::vector<glm::vec4> gb = read_back<glm::vec4>(out_b, below.size()), gl = read_back<glm::vec4>(out_l, lines.size());
+    Mismatches bad("own-strand texel geometry");
+    for (size_t i = 0; i < below.size(); ++i) {
+        const glm::vec4 c = below[i];
+        const double expected = half_plane_area(std::cos(double(c.x)), std::sin(double(c.x)), c.y, c.z, c.w);
+        if (std::abs(gb[i].x - expected) > 1e-5)
+            bad.add() << "texel_below angle " << c.x << " c " << c.y << " texel (" << c.z << ", " << c.w << "): gpu "
+                      << gb[i].x << ", exact " << expected;
+    }
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const glm::vec4 c = lines[i];
+        const double expected = clipped_length(c.x, c.y, c.z, c.w);
+        if (std::abs(gl[i].x - expected) > 1e-5 * std::max(1.0, double(std::hypot(c.z - c.x, c.w - c.y))))
+            bad.add() << "texel_line_length (" << c.x << ", " << c.y << ") -> (" << c.z << ", " << c.w << "): gpu "
+                      << gl[i].x << ", exact " << expected;
+    }
+    EXPECT_EQ(bad.count(), 0u) << bad.report();
+}
+
 // A light whose map coordinates are trivial: u = x, v = y, normalized depth = z, map `res` x `res` stored
 // after one unused map (so the shadow.x offset is exercised).
 gpu::GpuLight unit_light(uint32_t res) {
