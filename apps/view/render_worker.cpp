@@ -214,6 +214,9 @@ void RenderWorker::run() {
 
     vk::ContextOptions copts;
     copts.validation = opt_.validation;
+    // A long-lived process: huge pages' first touches are paid once, and over a storm of reloads the resident
+    // memory grew by 1 MiB with them against 20-41 MiB without (Viewer.HotReloadStormEndsOnTheLastGoodScene).
+    copts.huge_pages = true;
     auto ctx = vk::Context::create(copts);
     if (!ctx) return fail_start(ctx.error().message);
     st.ctx = std::move(*ctx);

@@ -167,11 +167,12 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     }
     if (options.swapchain) dev_ext.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     // On a CPU device the device's memory is the host's: importing our own allocations lets them use huge pages
-    // (lavapipe's own are shared-memory mappings, which the kernel backs with 4 KiB pages only).
+    // (lavapipe's own are shared-memory mappings, which the kernel backs with 4 KiB pages only), where asked.
+    // Our own mappings are also unmapped, returned to the system, when a buffer is released.
     const char* huge_env = std::getenv("FF_HUGE_PAGES");
-    const bool huge = options.huge_pages || (huge_env && std::string_view(huge_env) == "1");
-    const bool import_host = huge && ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+    const bool import_host = ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
                              has_extension(exts, VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
+    ctx->huge_pages = import_host && (options.huge_pages || (huge_env && std::string_view(huge_env) == "1"));
     if (import_host) {
         dev_ext.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
         VkPhysicalDeviceExternalMemoryHostPropertiesEXT hp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_MEMORY_HOST_PROPERTIES_EXT};

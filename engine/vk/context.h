@@ -29,10 +29,11 @@ struct ContextOptions {
     bool ray_query = true;    // use VK_KHR_ray_query when the device has it
     std::vector<const char*> instance_extensions;  // e.g. from glfwGetRequiredInstanceExtensions
     bool swapchain = false;                         // enable VK_KHR_swapchain on the device
-    // On a CPU device with VK_EXT_external_memory_host: device buffers of 2 MiB or more in host memory of our own,
-    // marked for transparent huge pages (vk::Buffer::create). Off by default: on this project's VMs it saved
-    // nothing measurable in warm frames and cost a one-shot frame 0.5-0.8 s of first touches (README "How a
-    // frame is made"). Also forced on by the environment variable FF_HUGE_PAGES=1.
+    // On a CPU device with VK_EXT_external_memory_host, device buffers of 2 MiB or more live in host memory of our
+    // own (vk::Buffer::create); this marks that memory for transparent huge pages. Off by default: on this
+    // project's VMs it saved nothing measurable in warm frames and cost a one-shot frame 0.5-0.8 s of first
+    // touches (README "How a frame is made"); the viewer's render worker turns it on. Also forced on by the
+    // environment variable FF_HUGE_PAGES=1.
     bool huge_pages = false;
 };
 
@@ -54,6 +55,7 @@ public:
     // A CPU device (lavapipe) with VK_EXT_external_memory_host: large buffers live in host memory of our own,
     // backed by transparent huge pages (vk::Buffer::create). 0: not used.
     VkDeviceSize host_import_alignment = 0;
+    bool huge_pages = false;  // imported host memory is marked for transparent huge pages (ContextOptions::huge_pages)
     bool validation = false;
     std::string device_name;
 

@@ -51,16 +51,15 @@ void Buffer::reset() {
 }
 
 namespace {
-// Buffers at least this large, on a CPU device that imports host memory, get memory of our own backed by
-// transparent huge pages (2 MiB): lavapipe's own allocations are shared-memory mappings, which the kernel backs
-// with 4 KiB pages only. A frame's scattered reads and atomics over tens of MiB then miss the TLB far less, and a
-// first frame takes far fewer page faults.
+// Buffers at least this large, on a CPU device that imports host memory, get memory of our own, aligned so that it
+// can be backed by transparent huge pages (2 MiB) where Context::huge_pages asks for them: lavapipe's own
+// allocations are shared-memory mappings, which the kernel backs with 4 KiB pages only.
 constexpr VkDeviceSize FF_HUGE_PAGE = VkDeviceSize(2) << 20;
 
-// `bytes` (a multiple of FF_HUGE_PAGE) of anonymous memory aligned to FF_HUGE_PAGE, marked for huge pages; nullptr
-// on failure. Mapped directly rather than from the heap, so that unmapping returns it to the system at once (a
-// heap may keep it: AddressSanitizer's quarantine held hundreds of MiB of freed buffers).
-void* map_huge(VkDeviceSize bytes) {
+// `bytes` (a multiple of FF_HUGE_PAGE) of anonymous memory aligned to FF_HUGE_PAGE, marked for huge pages if `huge`;
+// nullptr on failure. Mapped directly rather than from the heap, so that unmapping returns it to the system at once
+// (a heap may keep it: AddressSanitizer's quarantine held hundreds of MiB of freed buffers).
+void* map_host(VkDeviceSize bytes, bool huge) {
     const size_t span = size_t(bytes + FF_HUGE_PAGE);
     void* base = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (base == MAP_FAILED) return nullptr;
@@ -69,7 +68,7 @@ void* map_huge(VkDeviceSize bytes) {
     if (aligned > b) munmap(base, aligned - b);                                  // the unaligned head
     if (b + span > aligned + bytes) munmap(reinterpret_cast<void*>(aligned + bytes), b + span - aligned - bytes);
     void* p = reinterpret_cast<void*>(aligned);
-    madvise(p, size_t(bytes), MADV_HUGEPAGE);  // a hint: without transparent huge pages it is plain memory
+    if (huge) madvise(p, size_t(bytes), MADV_HUGEPAGE);  // a hint: without transparent huge pages it is plain memory
     return p;
 }
 }  // namespace
@@ -112,7 +111,7 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
     VkImportMemoryHostPointerInfoEXT host{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
     if (import) {
         const VkDeviceSize bytes = (req.size + FF_HUGE_PAGE - 1) / FF_HUGE_PAGE * FF_HUGE_PAGE;
-        void* p = map_huge(bytes);
+        void* p = map_host(bytes, ctx.huge_pages);
         VkMemoryHostPointerPropertiesEXT hp{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
         uint32_t host_type = UINT32_MAX;
         if (p && ctx.get_host_pointer_properties(ctx.device, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT, p,

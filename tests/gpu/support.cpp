@@ -12,7 +12,6 @@ vk::Context& context() {
     if (!g_context) {
         vk::ContextOptions o;
         o.validation = true;
-        o.huge_pages = true;  // the imported-memory path is opt-in for the apps; the GPU tests cover it
         auto c = vk::Context::create(o);
         if (!c) {
             std::fprintf(stderr, "cannot create a Vulkan context: %s\n", c.error().message.c_str());
