@@ -167,11 +167,9 @@ void draw_segment(uint s, float thin_widen, inout Run run) {
     vec2 across = line_len > 0.0 ? vec2(-dir2.y, dir2.x) / line_len : vec2(1.0, 0.0);
     bool spot = uint(L.origin.w) == FF_LIGHT_SPOT;
     // A spot light's view is a perspective one: a round strand's silhouette off its axis is wider than
-    // its diameter, by sqrt(1 + slope^2) with slope the tangent of the angle from the light's axis measured
-    // across the strand (camera_strand_half_width; the map's axes have equal scales).
+    // its diameter (spot_silhouette_factor).
     if (spot && line_len > 0.0) {
-        float slope = dot(across, light_project(L, 0.5 * (a.xyz + b.xyz)).xy) / L.axis_x.w;
-        w *= sqrt(1.0 + slope * slope);
+        w *= spot_silhouette_factor(L, across, 0.5 * (a.xyz + b.xyz));
         m = int(clamp(ceil(w), 1.0, 32.0));
         w_edge = m == 1 ? w : min(0.5 * (w - float(m) + 2.0), 1.0);
     }

@@ -32,10 +32,7 @@ DomSelf dom_self(GpuLight L, HairPoint h, float thin_px) {
         w = thinning_key(h.strand) < f ? w / f : 0.0;
     }
     vec2 d = r - q;
-    if (uint(L.origin.w) == FF_LIGHT_SPOT && dot(d, d) > 0.0) {
-        float slope = dot(normalize(vec2(-d.y, d.x)), light_project(L, h.p).xy) / L.axis_x.w;
-        w *= sqrt(1.0 + slope * slope);
-    }
+    if (dot(d, d) > 0.0) w *= spot_silhouette_factor(L, normalize(vec2(-d.y, d.x)), h.p);
     return dom_self_setup(q, p, r, w, h.opacity);
 }
 

@@ -14,6 +14,15 @@ vec4 light_project(GpuLight L, vec3 p) {
     return vec4(uv, (z - L.depth.x) / (L.depth.y - L.depth.x), z);
 }
 
+// A round strand's silhouette in a spot light's perspective view is wider than its diameter by this factor,
+// sqrt(1 + s^2), s the tangent of the angle from the light's axis measured across the strand (unit vector `across`
+// in the map) at p (camera_strand_half_width; the map's axes have equal scales). 1 for a directional light.
+float spot_silhouette_factor(GpuLight L, vec2 across, vec3 p) {
+    if (uint(L.origin.w) != FF_LIGHT_SPOT) return 1.0;
+    float slope = dot(across, light_project(L, p).xy) / L.axis_x.w;
+    return sqrt(1.0 + slope * slope);
+}
+
 // World size of one shadow texel at light-space depth z.
 float light_texel_size(GpuLight L, float z) {
     return uint(L.origin.w) == FF_LIGHT_SPOT ? L.depth.z * z : L.depth.z;

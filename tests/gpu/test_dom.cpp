@@ -32,6 +32,15 @@ struct DomScene {
         b.mesh(plane);
         mat = b.material(glm::vec3(0.0f));
     }
+    // A hair material without ambient or specular light: a strand's pixels are its direct diffuse term, S times
+    // the hairless render's.
+    uint32_t diffuse_material() {
+        HairMaterial m;
+        m.ambient = glm::vec3(0.0f);
+        m.specular = glm::vec3(0.0f);
+        b.g.materials.push_back(m);
+        return uint32_t(b.g.materials.size() - 1);
+    }
     // World size of a texel of the hairless (and binary composite) map.
     float texel(uint32_t res) const { return make_light(scene.lights[0], b.g.bounds, res, 0).depth.z; }
     // World size of a texel of the deep opacity maps, whose window zooms onto the strands' bounds.
@@ -326,17 +335,13 @@ TEST_F(DomLayers, TransmittanceIsProductAndMonotonic) {
 // A strand behind hair is shadowed by that hair, not by itself: an opaque strand 16 world units behind a sheet of
 // opacity 0.5 along the light receives half the light, whether it is 0.6 deep-opacity texels wide (the thin walk)
 // or 6 (the swept band). Its own deposit lies in the maps at its own depth, in a deeper layer than the sheet's;
-// read back in, it left 0.2 of the light at 0.6 texels and none at 6. The sheet itself is unshadowed.
+// read back in, it left 0.35 of the light at 0.6 texels and 0.005 at 6. The sheet itself is unshadowed.
 class DomOwnStrand : public GpuTest, public ::testing::WithParamInterface<uint32_t> {};
 
 TEST_P(DomOwnStrand, LeftOutOfItsLitFraction) {
     const uint32_t W = 96, H = 64, res = GetParam();
     DomScene d(W, H);
-    HairMaterial lit_mat;
-    lit_mat.ambient = glm::vec3(0.0f);
-    lit_mat.specular = glm::vec3(0.0f);
-    d.b.g.materials.push_back(lit_mat);
-    const uint32_t m = uint32_t(d.b.g.materials.size() - 1);
+    const uint32_t m = d.diffuse_material();
     const float zs = -20.0f, h = 20.0f;
     // The back strand is moved 0.4 across the light from straight behind the sheet's axis, so that neither lies on
     // the boundary of a row of texels (the maps' window centres the hair), where the walk's choice of row is not
@@ -375,11 +380,7 @@ class DomFrontAndOccluder : public GpuTest {};
 TEST_F(DomFrontAndOccluder, FrontStrandLitAndNoLeakThroughMesh) {
     const uint32_t W = 96, H = 64, res = 512;
     DomScene d(W, H);
-    HairMaterial lit_mat;
-    lit_mat.ambient = glm::vec3(0.0f);
-    lit_mat.specular = glm::vec3(0.0f);
-    d.b.g.materials.push_back(lit_mat);
-    const uint32_t m = uint32_t(d.b.g.materials.size() - 1);
+    const uint32_t m = d.diffuse_material();
     const float zs = -10.0f, h = 20.0f;
     // Front strand nearest the light, two behind it along the light direction.
     for (int j = 0; j < 3; ++j) {
