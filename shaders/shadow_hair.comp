@@ -139,18 +139,37 @@ void sweep_band(GpuLight L, uint res, vec2 ta, vec2 tb, vec4 qa, vec4 qb, float 
     }
 }
 
-void draw_segment(uint s, float thin_widen, inout Run run) {
+// The end b of the segment walked last, as loaded and projected: the next segment of the strand starts there.
+struct EndCache {
+    uint index;
+    vec4 point, q;
+    float alpha;
+};
+
+void draw_segment(uint s, float thin_widen, inout Run run, inout EndCache end) {
     GpuLight L = frame.lights[pc.light];
     uint res = pc.res;
     GpuDrawSegment seg = segments[s];
     uint ip, ia, ib, in_;
     draw_points(seg, ip, ia, ib, in_);
-    vec4 a = points[ia], b = points[ib];
+    vec4 a, qa;
+    float alpha_a;
+    if (ia == end.index) {
+        a = end.point;
+        qa = end.q;
+        alpha_a = end.alpha;
+    } else {
+        a = points[ia];
+        qa = hair_project(L, a.xyz);
+        alpha_a = colors[ia].a;
+    }
+    vec4 b = points[ib], qb = hair_project(L, b.xyz);
+    float alpha_b = colors[ib].a;
+    end = EndCache(ib, b, qb, alpha_b);
     float widen = uintBitsToFloat(seg.v.w) * thin_widen;
     a.w *= widen;
     b.w *= widen;
-    float opacity = 0.5 * (colors[ia].a + colors[ib].a);
-    vec4 qa = hair_project(L, a.xyz), qb = hair_project(L, b.xyz);
+    float opacity = 0.5 * (alpha_a + alpha_b);
     if (qa.w <= L.depth.x && qb.w <= L.depth.x) return;  // behind a spot light
     // Clip to the near plane so the perspective divide stays finite.
     if (qa.w <= L.depth.x || qb.w <= L.depth.x) {
@@ -249,7 +268,9 @@ void main() {
         Run run;
         run.m = 0;
         run.cell = ivec2(-1000000);
-        for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, widen, run);
+        EndCache end;
+        end.index = ~0u;
+        for (uint s = range.x; s < range.x + range.y; ++s) draw_segment(s, widen, run, end);
         flush(L, pc.res, run);
     }
 }
