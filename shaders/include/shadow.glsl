@@ -254,8 +254,21 @@ float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k, DomSelf
                 // lookup reads (all of it from a later layer or beyond the last, the interpolated share in the
                 // same layer, none from an earlier one) is taken back out.
                 if (self.w > 0.0 && d + bias > d0) {
-                    float s0, t0;
-                    uint own = min(dom_layer((d + bias - d0) / spacing, growth, layers, s0, t0), layers - 1u);
+                    // The own depth lies behind the biased one (bias >= 0): its layer is found by walking on from l,
+                    // the same sums in the same order as dom_layer from the front, so the same layer.
+                    float xo = (d + bias - d0) / spacing, s0 = start, t0 = thick;
+                    uint own = l;
+                    if (xo < x) {
+                        s0 = 0.0;
+                        t0 = 1.0;
+                        own = 0u;
+                    }
+                    while (own < layers && xo >= s0 + t0) {
+                        s0 += t0;
+                        t0 *= growth;
+                        ++own;
+                    }
+                    own = min(own, layers - 1u);
                     float share = l > own ? 1.0 : l == own ? clamp((x - start) / thick, 0.0, 1.0) : 0.0;
                     if (share > 0.0) sigma = max(sigma - share * dom_self_sigma(self, vec2(tx, ty)) * FF_DOM_SCALE, 0.0);
                 }
