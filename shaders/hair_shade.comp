@@ -26,6 +26,7 @@ layout(set = 0, binding = FF_B_SHADE_OPACITY, std430) readonly buffer Opacity { 
 layout(set = 0, binding = FF_B_SHADE_INTENSITY, std430) writeonly buffer Intensity { vec4 intensity[]; };
 layout(set = 0, binding = FF_B_SHADE_TIPS, std430) buffer Tips { uint tips[]; };  // FF_TIPS_*
 layout(set = 0, binding = FF_B_SHADE_LIT, std430) buffer Lit { uint lit[]; };  // FF_LIT_*: tags, then S_i per light
+layout(set = 0, binding = FF_B_SHADE_TILE_SETS, std430) readonly buffer TileSets { uint tile_sets[]; };  // strand_bin.comp
 layout(push_constant) uniform PushBlock { GpuShadePush pc; };  // ff_shared.h
 
 float shadow_texel(uint i) { return shadow_map[i]; }
@@ -41,7 +42,15 @@ void main() {
         uint s = first ? j : tips[FF_TIPS_LIST + j];
         GpuDrawSegment seg = segments[s];
         if (!(uintBitsToFloat(seg.v.w) > 0.0)) continue;  // an empty slot
-        if (first && (seg.v.y & FF_SEG_TIP) != 0u) {
+        // Binned only: the segment's first point is read by its fragments and by those of the segment before it along
+        // the strand (the slot before: a draw list keeps a strand's segments in order), a tip's last point by its own.
+        bool binned = true, needed = true;
+        if (pc.binned_only != 0u) {
+            binned = tile_sets[s] != FF_TILE_SET_NONE;
+            needed = !first || binned || ((seg.v.y & FF_SEG_ROOT) == 0u && tile_sets[s - 1u] != FF_TILE_SET_NONE);
+        }
+        if (!needed) continue;
+        if (first && binned && (seg.v.y & FF_SEG_TIP) != 0u) {
             uint slot = atomicAdd(tips[FF_TIPS_COUNT], 1u);
             if (slot < pc.tip_capacity) tips[FF_TIPS_LIST + slot] = s;
         }
@@ -73,8 +82,9 @@ void main() {
             if (pc.generation != 0u) lit[i] = tag;
         }
         // Counted per subgroup: one atomic where a first frame looks up every point, none where it keeps them all.
-        uint relit = subgroupBallotBitCount(subgroupBallot(!kept));
+        uint relit = subgroupBallotBitCount(subgroupBallot(!kept)), shaded = subgroupBallotBitCount(subgroupBallot(true));
         if (relit > 0u && subgroupElect()) atomicAdd(tips[FF_TIPS_RELIT], relit);
+        if (subgroupElect()) atomicAdd(tips[FF_TIPS_SHADED], shaded);
         intensity[i] = vec4(c, col.a);  // with the opacity, which the tile pass then reads in the same load
     }
 }

@@ -44,6 +44,7 @@ std::string stats_json(const FrameStats& s) {
         {"entries_occluded", s.entries_occluded},
         {"surface_refined", s.surface_refined},
         {"points_relit", s.points_relit},
+        {"points_shaded", s.points_shaded},
         {"device_bytes", s.device_bytes},
         {"device_allocations", s.device_allocations},
         {"lod",

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include <glm/gtc/packing.hpp>
 
@@ -227,16 +228,22 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
     if (settings_.hair) {
         if (lod_)
             steps.push_back({"lod", [this](VkCommandBuffer cmd) { lod_->record(cmd, frame_, *gpu_, settings_.lod_px); }});
+        // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit,
+        // and so that shading skips the segments no tile holds (off screen, or behind the hairless surface).
+        if (tiles_)
+            steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
+                                 tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
+                             }});
         steps.push_back({"strands.shade", [this](VkCommandBuffer cmd) {
                              strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_.composite,
-                                                     shadow_.opacity, light_thin_px());
+                                                     shadow_.opacity, light_thin_px(),
+                                                     tiles_ ? &tiles_->tile_sets : nullptr);
                          }});
-    }
-    // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit.
-    if (tiles_)
+    } else if (tiles_) {
         steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
                              tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
                          }});
+    }
     return steps;
 }
 
@@ -493,7 +500,8 @@ FrameStats Renderer::collect_stats(const PassTimes& times, const VisibilityRepor
             case Visibility::lists: s.visibility = "lists"; break;
         }
         s.surface_refined = surface_.refined_pixels();
-        if (settings_.hair && gpu_->segment_count > 0) s.points_relit = strands_.relit_points(*ctx_);  // (else no shading ran)
+        if (settings_.hair && gpu_->segment_count > 0)  // (else no shading ran)
+            std::tie(s.points_relit, s.points_shaded) = strands_.shaded_points(*ctx_);
         if (lod_ && settings_.hair) {
             LodCounts c = lod_->counts();
             s.lod_strands = c.strands;

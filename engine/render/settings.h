@@ -110,6 +110,7 @@ struct FrameStats {
     uint64_t tiles_redone = 0;           // tiles that needed more than their sorted front entries (resolved twice)
     uint64_t surface_refined = 0;        // pixels the surface pass supersampled (--surface-spp, --surface-aa)
     uint64_t points_relit = 0;           // strand points whose lit fractions S_i were looked up (the others were kept)
+    uint64_t points_shaded = 0;          // strand points shaded (tiles: those of segments with tile entries)
     uint64_t entries_occluded = 0;       // (segment, tile) pairs not binned: wholly behind the tile's hairless surface
     uint64_t visibility_bytes = 0;       // device memory of the strand visibility (entries or lists, counters)
     uint64_t device_bytes = 0;           // device memory held by the context at the frame's end (all buffers, images)

@@ -72,14 +72,14 @@ void StrandPass::shadows_changed() {
 
 void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,
                                 const DrawList& list, const vk::Buffer& shadow, const vk::Buffer& opacity,
-                                float thin_px) {
+                                float thin_px, const vk::Buffer* tile_sets) {
     if (scene.segment_count == 0) return;
     FF_CHECK(intensity.size >= VkDeviceSize(scene.point_count) * 16);
     // A strand has one tip segment in any draw list: the queue holds every tip.
     const uint32_t tip_capacity = uint32_t(tips.size / 4 - FF_TIPS_LIST);
     FF_CHECK(tip_capacity >= scene.strand_count);
-    static_assert(FF_TIPS_RELIT == FF_TIPS_COUNT + 1);
-    vkCmdFillBuffer(cmd, tips.handle, FF_TIPS_COUNT * 4, 8, 0);  // the queue's count and the points relit
+    static_assert(FF_TIPS_RELIT == FF_TIPS_COUNT + 1 && FF_TIPS_SHADED == FF_TIPS_COUNT + 2);
+    vkCmdFillBuffer(cmd, tips.handle, FF_TIPS_COUNT * 4, 12, 0);  // the queue's count, the points relit and shaded
     FF_CHECK_MSG(lit_generation_ > 0, "shadows_changed() precedes the first shading");
     const uint32_t generation = keeps_lit ? lit_generation_ : 0;
     if (keeps_lit && clear_lit_) {
@@ -92,22 +92,24 @@ void StrandPass::record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, co
                       at(FF_B_SHADE_SEGMENTS, &list.segments), at(FF_B_SHADE_STRAND_MAT, &scene.strand_material),
                       at(FF_B_SHADE_MATERIALS, &scene.hair_materials), at(FF_B_SHADE_SHADOW, &shadow),
                       at(FF_B_SHADE_OPACITY, &opacity), at(FF_B_SHADE_INTENSITY, &intensity),
-                      at(FF_B_SHADE_TIPS, &tips), at(FF_B_SHADE_LIT, &lit)});
+                      at(FF_B_SHADE_TIPS, &tips), at(FF_B_SHADE_LIT, &lit),
+                      at(FF_B_SHADE_TILE_SETS, tile_sets ? tile_sets : &tips)});  // (unread without tile sets)
+    const uint32_t binned_only = tile_sets ? 1u : 0u;
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_FIRST_POINTS, tip_capacity, scene.point_count,
-                                       generation, thin_px});
+                                       generation, thin_px, binned_only});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.segment_count), 1, 1);
     vk::barrier(cmd);  // the tips' run reads the queue
     shade_.push(cmd, gpu::GpuShadePush{scene.segment_count, FF_SHADE_TIPS, tip_capacity, scene.point_count, generation,
-                                       thin_px});
+                                       thin_px, binned_only});
     vkCmdDispatch(cmd, shaders::linear_groups(scene.strand_count), 1, 1);
     vk::barrier(cmd);  // the strand pass reads the intensities
 }
 
-uint32_t StrandPass::relit_points(vk::Context& ctx) const {
-    if (tips.size == 0) return 0;
-    uint32_t n = 0;
-    vk::download(ctx, tips, &n, 4, FF_TIPS_RELIT * 4);
-    return n;
+std::pair<uint32_t, uint32_t> StrandPass::shaded_points(vk::Context& ctx) const {
+    if (tips.size == 0) return {0, 0};
+    uint32_t n[2] = {0, 0};  // FF_TIPS_RELIT, FF_TIPS_SHADED
+    vk::download(ctx, tips, n, 8, FF_TIPS_RELIT * 4);
+    return {n[0], n[1]};
 }
 
 void StrandPass::record_band(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene,

@@ -5,6 +5,8 @@
 // on its own drops fragments, and those are counted.
 #pragma once
 
+#include <utility>
+
 #include "render/gpu_scene.h"
 #include "render/settings.h"
 
@@ -27,13 +29,17 @@ public:
     Result<void> reserve_points(vk::Context& ctx, uint32_t points, uint32_t strands, uint32_t lights);
     // The shadow buffers are made again: the lit fractions kept are stale from the next shading on.
     void shadows_changed();
-    // Shades every point of the camera's draw list once (hair_shade.comp); before the bands.
+    // Shades the points of the camera's draw list once (hair_shade.comp); before the bands.
     // shadow, opacity: the composite shadow buffers and deep opacity maps (ShadowPass's).
     // thin_px: the deep opacity walks' thinning (ShadowPass::record_hair_depth), which a point's own strand follows.
+    // tile_sets: the tiles' count walk of this list (TilePass::tile_sets, recorded before): only the points of
+    // segments with tile entries are shaded. nullptr (the per-pixel lists): every point.
     void record_shading(VkCommandBuffer cmd, const vk::Buffer& frame, const GpuScene& scene, const DrawList& list,
-                        const vk::Buffer& shadow, const vk::Buffer& opacity, float thin_px);
-    // After a frame: the points whose lit fractions its shading looked up rather than kept (FrameStats::points_relit).
-    uint32_t relit_points(vk::Context& ctx) const;
+                        const vk::Buffer& shadow, const vk::Buffer& opacity, float thin_px,
+                        const vk::Buffer* tile_sets);
+    // After a frame: the points whose lit fractions its shading looked up rather than kept, and the points it shaded
+    // (FrameStats::points_relit, points_shaded).
+    std::pair<uint32_t, uint32_t> shaded_points(vk::Context& ctx) const;
 
     vk::Buffer heads, nodes, stats;  // stats: host-visible, FF_STAT_COUNT uints per band
     vk::Buffer intensity;            // per point: Eq. 13.3 intensity (rgb)

@@ -297,15 +297,20 @@ FF_PUSH(GpuSurfacePush) {
 #define FF_B_SHADE_INTENSITY 8
 #define FF_B_SHADE_TIPS 9
 #define FF_B_SHADE_LIT 10
-#define FF_BINDINGS_SHADE 11
+#define FF_B_SHADE_TILE_SETS 11
+#define FF_BINDINGS_SHADE 12
 // hair_shade.comp runs twice: every drawn segment's first point, queueing the tip segments; then the queued tips'
-// last points. The tip queue: its count at FF_TIPS_COUNT, the points whose lit fractions were looked up (not kept
-// from an earlier frame) at FF_TIPS_RELIT, then the queued draw-list slots.
+// last points. With the tiled visibility the tiles' count walk (strand_bin.comp) runs first, and a point is shaded
+// only where a segment it ends has an entry in some tile (tile_sets != FF_TILE_SET_NONE): the others lie off
+// screen or behind the hairless surface, and no fragment reads them. The tip queue: its count at FF_TIPS_COUNT, the
+// points whose lit fractions were looked up (not kept from an earlier frame) at FF_TIPS_RELIT, the points shaded at
+// FF_TIPS_SHADED, then the queued draw-list slots.
 #define FF_SHADE_FIRST_POINTS 0u
 #define FF_SHADE_TIPS 1u
 #define FF_TIPS_COUNT 0u
 #define FF_TIPS_RELIT 1u
-#define FF_TIPS_LIST 2u
+#define FF_TIPS_SHADED 2u
+#define FF_TIPS_LIST 3u
 // The lit fractions S_i kept between frames (they depend on the shadow buffers and the strand, not on the camera):
 // point_count tags, then each light's S_i of every point (float bits), light after light. A point's tag is
 // FF_LIT_TAG(generation, its tangent's steps back and forward along the strand, which the level of detail changes);
@@ -320,6 +325,7 @@ FF_PUSH(GpuShadePush) {
     uint point_count;    // the scene's points: the lit buffer's stride
     uint generation;     // the shadow buffers' generation, 1..FF_LIT_GENERATIONS - 1; 0: no lit buffer
     float thin_px;       // the deep opacity walks' thinning width, texels (GpuShadowHairPush), 0: none
+    uint binned_only;    // 1: shade only the points of segments with tile entries (FF_B_SHADE_TILE_SETS); 0: every one
 };
 
 // lod.comp
@@ -486,7 +492,7 @@ static_assert(sizeof(GpuDrawSegment) == 16);
 static_assert(sizeof(GpuTilePush) == 48);
 // The push-constant structs are packed 4-byte fields, so their size is the GLSL block's (checked against the
 // SPIR-V by ff_check_shaders).
-static_assert(sizeof(GpuShadePush) == 24 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
+static_assert(sizeof(GpuShadePush) == 28 && sizeof(GpuSurfacePush) == 8 && sizeof(GpuShadowMeshPush) == 4 && sizeof(GpuLodPush) == 8);
 static_assert(sizeof(GpuCompositePush) == 12 && sizeof(GpuRaytracePush) == 16 && sizeof(GpuResolvePush) == 20);
 static_assert(sizeof(GpuShadowHairPush) == 20 && sizeof(GpuStrandPush) == 24);
 static_assert(offsetof(GpuShadowHairPush, thin_px) == 16 && offsetof(GpuLodPush, lod_px) == 4);

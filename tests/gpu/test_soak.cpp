@@ -172,11 +172,14 @@ TEST_F(CancelledFrame, KeepsNothing) {
         settings.visibility = v;
         auto fresh = Renderer::create(context(), scene, *geo, settings);
         ASSERT_TRUE(fresh.has_value()) << fresh.error().message;
-        FrameStats stats;
-        auto expected = (*fresh)->render(&stats);
-        ASSERT_TRUE(expected.has_value()) << expected.error().message;
+        // A first frame's passes in the order they run (a name may come back: the tiles' binning has a count walk
+        // before shading and a write walk after it), each run of one name once.
         std::vector<std::string> first_passes;
-        for (auto& [name, ms] : stats.passes) first_passes.push_back(name);
+        auto expected = (*fresh)->render(nullptr, {}, [&](const char* pass) {
+            if (first_passes.empty() || first_passes.back() != pass) first_passes.push_back(pass);
+            return true;
+        });
+        ASSERT_TRUE(expected.has_value()) << expected.error().message;
         ASSERT_GE(first_passes.size(), 5u);
 
         // Every pass of a first frame in turn as the one that is cancelled.
@@ -235,9 +238,11 @@ TEST_F(SetLights, EqualsAFreshRenderer) {
         for (auto& [name, ms] : stats.passes) remade |= name == "shadow.mesh";
         EXPECT_EQ(remade, next == &moved) << "shadow buffers " << (remade ? "remade" : "kept");
         // The lit fractions S_i follow the shadow buffers: kept for the dimmer light (its radiance is applied
-        // after them), every drawn point's looked up again for the moved one.
+        // after them), every shaded point's looked up again for the moved one.
+        EXPECT_GT(stats.points_shaded, 0u);
+        EXPECT_LE(stats.points_shaded, stats.lod_segments + stats.lod_strands) << "at most every drawn point";
         if (next == &dim) EXPECT_EQ(stats.points_relit, 0u);
-        else EXPECT_EQ(stats.points_relit, stats.lod_segments + stats.lod_strands);
+        else EXPECT_EQ(stats.points_relit, stats.points_shaded);
         const FrameImage want = render(*next, *geo, settings);  // a fresh renderer's frame (support.h)
         ASSERT_FALSE(want.rgba.empty());
         EXPECT_TRUE(got->rgba == want.rgba);
@@ -262,7 +267,8 @@ TEST_F(SetCamera, KeepsTheLitFractionsAndEqualsAFreshRenderer) {
     ASSERT_TRUE(r.has_value()) << r.error().message;
     FrameStats first;
     ASSERT_TRUE((*r)->render(&first).has_value());
-    EXPECT_EQ(first.points_relit, first.lod_segments + first.lod_strands) << "a first frame looks up every point";
+    EXPECT_EQ(first.points_relit, first.points_shaded) << "a first frame looks up every point it shades";
+    EXPECT_GT(first.points_shaded, 0u);
     EXPECT_GT(first.lod_simplified, 0u) << "the far view should simplify the strands";
     (*r)->set_camera(scene.camera);
     FrameStats moved, again;
@@ -270,7 +276,8 @@ TEST_F(SetCamera, KeepsTheLitFractionsAndEqualsAFreshRenderer) {
     ASSERT_TRUE(got.has_value()) << got.error().message;
     const uint64_t drawn = moved.lod_segments + moved.lod_strands;
     EXPECT_GT(moved.points_relit, 0u) << "nearer, the level of detail keeps more points: their tangents changed";
-    EXPECT_LT(moved.points_relit, drawn) << "points whose tangent did not change keep their S_i";
+    EXPECT_LE(moved.points_shaded, drawn);
+    EXPECT_LT(moved.points_relit, moved.points_shaded) << "points whose tangent did not change keep their S_i";
     const FrameImage want = render(scene, *geo, settings);  // a fresh renderer's frame (support.h)
     ASSERT_FALSE(want.rgba.empty());
     EXPECT_TRUE(got->rgba == want.rgba) << "the frame with kept lit fractions differs from a fresh one";

@@ -304,9 +304,13 @@ TEST_F(Visibility_, HairBehindTheSurfaceIsNotBinned) {
             EXPECT_EQ(st_all.tile_entries, st_seen.tile_entries) << "the hidden strands make no entries";
             EXPECT_GT(st_all.entries_occluded, st_seen.entries_occluded);
             EXPECT_GT(st_seen.entries_occluded, 0u) << "the crossing strand's tiles behind the wall";
+            // Shading skips the segments no tile holds: the hidden strands' points are not shaded at all.
+            EXPECT_EQ(st_all.points_relit, st_seen.points_relit) << "visibility " << int(v) << " method " << int(meth);
             if (v == Visibility::independent) {
                 const bool stops = meth == Method::blend || meth == Method::unsorted;
-                const FrameImage lists = render(s, all.g, with(Visibility::lists, meth));
+                FrameStats st_lists;  // the per-pixel lists shade every point
+                const FrameImage lists = render(s, all.g, with(Visibility::lists, meth), &st_lists);
+                EXPECT_GT(st_lists.points_relit, st_all.points_relit);
                 EXPECT_LT(max_difference(a, lists), stops ? FF_TILE_DONE_T + 1e-4 : 1e-4)
                     << "method " << int(meth) << " " << test::dump_images("occluded_" + std::to_string(int(meth)), a, &lists);
             }
