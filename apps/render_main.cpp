@@ -318,8 +318,9 @@ int main(int argc, char** argv) {
                  ? std::string("every strand, thinned in the deep-opacity walk")
                  : std::string("full detail (the binary buffer is not coverage-based)")));
     if (stats.segments > 0 && settings.hair && settings.method != Method::raytrace)
-        say("  shading: " + std::to_string(stats.points_shaded) + " points shaded (of the drawn segments, those in some tile), " +
-            std::to_string(stats.points_relit) + " of them with their shadows looked up, the others' kept" +
+        say("  shading: " + std::to_string(stats.points_shaded) + " points shaded" +
+            (stats.visibility != "lists" ? std::string(" (those of drawn segments in some tile)") : std::string()) +
+            ", " + std::to_string(stats.points_relit) + " of them with their shadows looked up, the others' kept" +
             (runs.size() > 1 ? " (the last frame)" : ""));
     if (stats.segments > 0 && stats.visibility != "lists" && settings.method != Method::raytrace) {
         say("  tiles: " + std::to_string(stats.tile_entries) + " entries in " + std::to_string(stats.tiles) +

@@ -81,7 +81,7 @@ void main() {
             }
             if (pc.generation != 0u) lit[i] = tag;
         }
-        // Counted per subgroup: one atomic where a first frame looks up every point, none where it keeps them all.
+        // Counted per subgroup: an atomic for the points shaded, and one for those looked up where any was.
         uint relit = subgroupBallotBitCount(subgroupBallot(!kept)), shaded = subgroupBallotBitCount(subgroupBallot(true));
         if (relit > 0u && subgroupElect()) atomicAdd(tips[FF_TIPS_RELIT], relit);
         if (subgroupElect()) atomicAdd(tips[FF_TIPS_SHADED], shaded);
