@@ -225,25 +225,21 @@ std::vector<Renderer::Step> Renderer::frame_steps() {
                          surface_.record(cmd, frame_, *gpu_, shadow_.composite, shadow_.opacity, surface_color_,
                                          surface_depth_, w, h, std::max(settings_.surface_spp, 1u), settings_.surface_aa);
                      }});
-    if (settings_.hair) {
-        if (lod_)
-            steps.push_back({"lod", [this](VkCommandBuffer cmd) { lod_->record(cmd, frame_, *gpu_, settings_.lod_px); }});
-        // Tiled visibility: the tiles' entries are counted first, so that the frame can be cut into bands that fit,
-        // and so that shading skips the segments no tile holds (off screen, or behind the hairless surface).
-        if (tiles_)
-            steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
-                                 tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
-                             }});
+    if (settings_.hair && lod_)
+        steps.push_back({"lod", [this](VkCommandBuffer cmd) { lod_->record(cmd, frame_, *gpu_, settings_.lod_px); }});
+    // Tiled visibility: the tiles' entries are counted first (of the draw list the level of detail made), so that the
+    // frame can be cut into bands that fit, and so that shading skips the segments no tile holds (off screen, or
+    // behind the hairless surface).
+    if (tiles_)
+        steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
+                             tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
+                         }});
+    if (settings_.hair)
         steps.push_back({"strands.shade", [this](VkCommandBuffer cmd) {
                              strands_.record_shading(cmd, frame_, *gpu_, *camera_list(), shadow_.composite,
                                                      shadow_.opacity, light_thin_px(),
                                                      tiles_ ? &tiles_->tile_sets : nullptr);
                          }});
-    } else if (tiles_) {
-        steps.push_back({"strands.bin", [this](VkCommandBuffer cmd) {
-                             tiles_->record_count(cmd, frame_, *gpu_, hair_list(), surface_depth_, hair_method());
-                         }});
-    }
     return steps;
 }
 

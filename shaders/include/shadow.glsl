@@ -70,17 +70,21 @@ const float FF_DOM_SWEEP_WIDTH = 0.7;
 
 // The layer holding depth x (units of s, x >= 0), its start and thickness (units of s); `layers`
 // when x lies beyond the last layer.
-uint dom_layer(float x, float g, uint layers, out float start, out float thick) {
-    // A walk over at most `layers` boundaries: cheaper than log/exp for the few layers used.
-    start = 0.0;
-    thick = 1.0;
-    uint l = 0u;
+// A walk over at most `layers` boundaries: cheaper than log/exp for the few layers used. dom_layer_from goes on
+// from layer l (its start and thickness) for an x at or beyond that start: the same sums in the same order as the
+// walk from the front, so the same layer.
+uint dom_layer_from(float x, float g, uint layers, uint l, inout float start, inout float thick) {
     while (l < layers && x >= start + thick) {
         start += thick;
         thick *= g;
         ++l;
     }
     return l;
+}
+uint dom_layer(float x, float g, uint layers, out float start, out float thick) {
+    start = 0.0;
+    thick = 1.0;
+    return dom_layer_from(x, g, layers, 0u, start, thick);
 }
 
 // Unit vector from p toward the light, and whether p is inside the light's cone (always for directional).
@@ -254,21 +258,12 @@ float dom_transmittance(GpuLight L, uint li, vec3 p, float bias, uint k, DomSelf
                 // lookup reads (all of it from a later layer or beyond the last, the interpolated share in the
                 // same layer, none from an earlier one) is taken back out.
                 if (self.w > 0.0 && d + bias > d0) {
-                    // The own depth lies behind the biased one (bias >= 0): its layer is found by walking on from l,
-                    // the same sums in the same order as dom_layer from the front, so the same layer.
-                    float xo = (d + bias - d0) / spacing, s0 = start, t0 = thick;
-                    uint own = l;
-                    if (xo < x) {
-                        s0 = 0.0;
-                        t0 = 1.0;
-                        own = 0u;
-                    }
-                    while (own < layers && xo >= s0 + t0) {
-                        s0 += t0;
-                        t0 *= growth;
-                        ++own;
-                    }
-                    own = min(own, layers - 1u);
+                    // The own depth lies behind the biased one (bias >= 0): its layer is found by walking on from l
+                    // (from the front for a negative bias).
+                    float xo = (d + bias - d0) / spacing;
+                    bool on = xo >= x;
+                    float s0 = on ? start : 0.0, t0 = on ? thick : 1.0;
+                    uint own = min(dom_layer_from(xo, growth, layers, on ? l : 0u, s0, t0), layers - 1u);
                     float share = l > own ? 1.0 : l == own ? clamp((x - start) / thick, 0.0, 1.0) : 0.0;
                     if (share > 0.0) sigma = max(sigma - share * dom_self_sigma(self, vec2(tx, ty)) * FF_DOM_SCALE, 0.0);
                 }
